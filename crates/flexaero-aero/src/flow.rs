@@ -22,11 +22,7 @@ impl FreeStream {
     /// (the wind-axis definition of Etkin & Reid, *Dynamics of Flight*, 3rd ed., 1996, §4.2,
     /// written in this crate's x-downstream, z-up frame).
     pub fn from_angles(speed: f64, alpha: f64, beta: f64, density: f64, mach: f64) -> Self {
-        let velocity = Vec3::new(
-            alpha.cos() * beta.cos(),
-            -beta.sin(),
-            alpha.sin() * beta.cos(),
-        ) * speed;
+        let velocity = flexaero_core::frames::free_stream_velocity(speed, alpha, beta);
         Self {
             velocity,
             density,

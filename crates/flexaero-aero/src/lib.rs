@@ -9,7 +9,10 @@
 //! - Low-level kernels, each writing into caller storage: [`vlm::biot_savart`],
 //!   [`vlm::aic::assemble_aic_into`], [`vlm::solve::LinearWorkspace`], [`vlm::forces`],
 //!   [`vlm::trefftz`].
-//! - [`viscous`]: strip-theory skin-friction and form drag (Raymer / OpenAeroStruct).
+//! - [`viscous`]: strip-theory skin-friction and form drag (Raymer / OpenAeroStruct), with the
+//!   form factor's Mach factor as an explicit option.
+//! - [`lifting_line`]: the elliptic reference loading of a given lift.
+//! - [`vlm::forces::pressure_jumps`]: ΔC_p of every lattice panel from its force.
 //! - [`samples`]: canonical wing meshes (rectangular, swept, elliptic, cambered, twisted).
 //! - [`FreeStream`], [`ReferenceValues`]: flow conditions and coefficient references.
 //!
@@ -20,6 +23,7 @@
 
 pub mod error;
 pub mod flow;
+pub mod lifting_line;
 pub mod panel;
 pub mod samples;
 pub mod viscous;

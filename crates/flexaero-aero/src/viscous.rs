@@ -12,6 +12,13 @@
 //! times Raymer's form factor (eq. 12.30)
 //! FF = (1 + 0.6/(x/c)_m (t/c) + 100 (t/c)⁴) (1.34 M^0.18 cos^0.28 Λ_m),
 //! times the wetted area S_wet ≈ 2 (1 + 0.2 t/c) S_strip; C_D,v = Σ C_f FF S_wet / S_ref.
+//!
+//! The compressibility factor 1.34 M^0.18 is a fit for M ≳ 0.2 (it is 1 at M ≈ 0.196 and
+//! falls to 0 at M = 0); OpenAeroStruct applies it at every Mach number. At the Mach numbers
+//! of sailplanes and race cars at 20–30 m/s (0.06–0.09) it lowers the form factor by
+//! 13–20 % (29 % at M = 0.03), so it is an
+//! explicit choice, [`FormFactorMach`]: [`FormFactorMach::Raymer`] (OpenAeroStruct's) or
+//! [`FormFactorMach::None`] (the incompressible form factor, factor 1).
 
 use crate::AeroError;
 
@@ -30,11 +37,55 @@ pub struct ViscousStrip {
     pub sweep: f64,
 }
 
-/// Skin-friction model parameters.
+/// Skin-friction and form-factor model parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SkinFriction {
     /// Transition position x_tr/c \[-\], 0 (fully turbulent) ≤ x_tr/c ≤ 1 (fully laminar).
     pub transition_x_over_c: f64,
+    /// The compressibility factor of the form factor.
+    pub form_factor_mach: FormFactorMach,
+}
+
+/// The compressibility factor of Raymer's form factor (module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FormFactorMach {
+    /// 1.34 M^0.18 (Raymer eq. 12.30, as OpenAeroStruct applies it at every Mach number).
+    Raymer,
+    /// 1: the incompressible form factor.
+    None,
+}
+
+impl FormFactorMach {
+    /// The factor at Mach number `mach`.
+    pub fn factor(self, mach: f64) -> f64 {
+        match self {
+            FormFactorMach::Raymer => 1.34 * mach.powf(0.18),
+            FormFactorMach::None => 1.0,
+        }
+    }
+
+    /// d(ln factor)/dM at `mach`: 0.18/M for Raymer's, 0 for none.
+    pub fn log_derivative(self, mach: f64) -> f64 {
+        match self {
+            FormFactorMach::Raymer => 0.18 / mach,
+            FormFactorMach::None => 0.0,
+        }
+    }
+
+    /// The Mach numbers the factor accepts, in words.
+    fn mach_range(self) -> &'static str {
+        match self {
+            FormFactorMach::Raymer => "0 < M < 1 (Raymer's factor 1.34 M^0.18 vanishes at M = 0)",
+            FormFactorMach::None => "0 <= M < 1",
+        }
+    }
+
+    fn accepts(self, mach: f64) -> bool {
+        match self {
+            FormFactorMach::Raymer => mach > 0.0 && mach < 1.0,
+            FormFactorMach::None => (0.0..1.0).contains(&mach),
+        }
+    }
 }
 
 /// Blasius laminar mean skin friction C_f = 1.328/√Re (Raymer eq. 12.25).
@@ -71,9 +122,27 @@ pub fn form_factor(
     sweep: f64,
     mach: f64,
 ) -> f64 {
+    form_factor_with(
+        thickness_to_chord,
+        max_thickness_position,
+        sweep,
+        mach,
+        FormFactorMach::Raymer,
+    )
+}
+
+/// The form factor with the compressibility factor `compressibility`:
+/// FF = (1 + 0.6/(x/c)_m (t/c) + 100 (t/c)⁴) · factor(M) · cos^0.28 Λ_m.
+pub fn form_factor_with(
+    thickness_to_chord: f64,
+    max_thickness_position: f64,
+    sweep: f64,
+    mach: f64,
+    compressibility: FormFactorMach,
+) -> f64 {
     let tc = thickness_to_chord;
     (1.0 + 0.6 / max_thickness_position * tc + 100.0 * tc.powi(4))
-        * (1.34 * mach.powf(0.18) * sweep.cos().powf(0.28))
+        * (compressibility.factor(mach) * sweep.cos().powf(0.28))
 }
 
 fn out_of_range(quantity: &str, value: f64, range: &'static str) -> AeroError {
@@ -86,8 +155,8 @@ fn out_of_range(quantity: &str, value: f64, range: &'static str) -> AeroError {
 
 /// Viscous drag coefficient C_D,v = Σ_strips C_f(Re_c) FF S_wet / S_ref (see the module
 /// documentation for each factor). `speed` \[m/s\], `density` \[kg/m³\], `viscosity` μ \[Pa s\],
-/// `mach` \[-\], `reference_area` \[m²\]. Raymer's compressibility factor 1.34 M^0.18 of the form
-/// factor vanishes at M = 0 (it is a fit for M ≳ 0.2), so 0 < M < 1 is required.
+/// `mach` \[-\], `reference_area` \[m²\]. With Raymer's compressibility factor 1.34 M^0.18 of the
+/// form factor (it vanishes at M = 0) 0 < M < 1 is required, without it 0 ≤ M < 1.
 #[allow(clippy::too_many_arguments)]
 pub fn viscous_drag_coefficient(
     strips: &[ViscousStrip],
@@ -107,8 +176,9 @@ pub fn viscous_drag_coefficient(
     if !(viscosity.is_finite() && viscosity > 0.0) {
         return Err(out_of_range("viscosity", viscosity, "> 0 Pa s"));
     }
-    if !(mach > 0.0 && mach < 1.0) {
-        return Err(out_of_range("mach", mach, "0 < M < 1 (Raymer form factor)"));
+    let compressibility = transition.form_factor_mach;
+    if !compressibility.accepts(mach) {
+        return Err(out_of_range("mach", mach, compressibility.mach_range()));
     }
     let k = transition.transition_x_over_c;
     if !(0.0..=1.0).contains(&k) {
@@ -144,11 +214,12 @@ pub fn viscous_drag_coefficient(
         }
         let re_c = density * speed * s.chord / viscosity;
         let cf = mixed_skin_friction(re_c, k, mach);
-        let ff = form_factor(
+        let ff = form_factor_with(
             s.thickness_to_chord,
             s.max_thickness_position,
             s.sweep,
             mach,
+            compressibility,
         );
         let wetted = 2.0 * (1.0 + 0.2 * s.thickness_to_chord) * s.area;
         d_over_q += cf * ff * wetted;
@@ -423,7 +494,8 @@ impl MeshViscousDrag {
     /// C_D,v and its exact gradient with respect to X and U: per strip
     /// T = C_f(Re_c, M) FF(M, cos Λ_m) S_wet, S_wet = 2 (1 + 0.2 t/c) m c w, with
     /// ∂T/∂c = C_f,Re (ρU/μ) FF S_wet + C_f FF S_wet/c, ∂T/∂w = C_f FF S_wet/w,
-    /// ∂T/∂cos Λ_m = 0.28 T/cos Λ_m, ∂T/∂U = [C_f,Re (ρ c/μ) FF + (C_f,M FF + 0.18 C_f FF/M)/a] S_wet,
+    /// ∂T/∂cos Λ_m = 0.28 T/cos Λ_m, ∂T/∂U = [C_f,Re (ρ c/μ) FF + (C_f,M FF + C_f FF ∂ln F/∂M)/a] S_wet
+    /// (∂ln F/∂M = 0.18/M with Raymer's factor, 0 without),
     /// then c, w, cos Λ_m through the column chords, quarter-chord and maximum-thickness
     /// points to X.
     pub fn drag_coefficient_gradient(
@@ -449,11 +521,13 @@ impl MeshViscousDrag {
             let re = flow.density * flow.speed * c / flow.viscosity;
             let cf = mixed_skin_friction(re, k, mach);
             let (cf_re, cf_m) = mixed_skin_friction_partials(re, k, mach);
-            let ff = form_factor(
+            let compressibility = self.transition.form_factor_mach;
+            let ff = form_factor_with(
                 s.thickness_to_chord,
                 s.max_thickness_position,
                 s.sweep,
                 mach,
+                compressibility,
             );
             let wet_per_cw = 2.0 * (1.0 + 0.2 * s.thickness_to_chord) * halves;
             let dq = (le1 + 0.25 * e1) - (le0 + 0.25 * e0);
@@ -466,7 +540,8 @@ impl MeshViscousDrag {
             let b_w = inv_s * cf * ff * wet_per_cw * c;
             speed += inv_s
                 * (cf_re * flow.density * c / flow.viscosity * ff
-                    + (cf_m * ff + cf * ff * 0.18 / mach) / flow.speed_of_sound)
+                    + (cf_m * ff + cf * ff * compressibility.log_derivative(mach))
+                        / flow.speed_of_sound)
                 * wet;
             // c = ½(|e0| + |e1|), e = TE − LE.
             let g0 = e0 / e0.norm() * (0.5 * b_c);
@@ -534,6 +609,7 @@ mod tests {
         }];
         let tr = SkinFriction {
             transition_x_over_c: 0.1,
+            form_factor_mach: FormFactorMach::Raymer,
         };
         let cd = viscous_drag_coefficient(&strips, v, rho, mu, m, &tr, 10.0).unwrap();
         assert!((cd / 8.009761e-3 - 1.0).abs() < 1e-6, "{cd}");
@@ -559,6 +635,7 @@ mod tests {
         }];
         let tr = SkinFriction {
             transition_x_over_c: 0.05,
+            form_factor_mach: FormFactorMach::Raymer,
         };
         assert!(viscous_drag_coefficient(&strips, f64::NAN, 1.2, 1.8e-5, 0.2, &tr, 1.0).is_err());
         assert!(viscous_drag_coefficient(&strips, 50.0, 1.2, 1.8e-5, 0.0, &tr, 1.0).is_err());
@@ -570,7 +647,8 @@ mod tests {
                 1.8e-5,
                 0.2,
                 &SkinFriction {
-                    transition_x_over_c: 1.5
+                    transition_x_over_c: 1.5,
+                    form_factor_mach: FormFactorMach::Raymer,
                 },
                 1.0
             )

@@ -4,7 +4,7 @@
 
 use flexaero_aero::samples::{Spacing, WingSpec};
 use flexaero_aero::vlm::partials::{
-    CompressibleFlow, FlowGradient, ForceModel, MachNumber, VlmResidualModel,
+    CompressibleFlow, FlowGradient, ForceModel, MachNumber, VlmResidual,
 };
 use flexaero_aero::{VlmSettings, VortexLatticeSolver};
 use flexaero_core::Vec3;
@@ -56,7 +56,7 @@ fn residual_model_matches_production_solver_at_mach_0_3() {
     let f = flow_m03();
     assert!((f.mach() - 0.3).abs() < 1e-15);
     for mesh in [w.half_mesh(), w.full_mesh()] {
-        let model = VlmResidualModel::new(&mesh).unwrap();
+        let model = VlmResidual::new(&mesh).unwrap();
         let x = &mesh.vertices;
         let gamma = model.solve_circulation(x, &f).unwrap();
         let sol = VortexLatticeSolver::new(VlmSettings::default())
@@ -216,7 +216,7 @@ fn fd_flows() -> [CompressibleFlow; 2] {
 fn tangency_residual_vjp_matches_central_differences() {
     for mesh in fd_meshes() {
         for f in fd_flows() {
-            let model = VlmResidualModel::new(&mesh).unwrap();
+            let model = VlmResidual::new(&mesh).unwrap();
             let n = model.n_panels();
             let gamma = test_gamma(n);
             let psi: Vec<f64> = (0..n).map(|k| pseudo_random(k + 100) - 0.5).collect();
@@ -239,7 +239,7 @@ fn force_vjp_matches_central_differences() {
     for mesh in fd_meshes() {
         for f in fd_flows() {
             for fm in [ForceModel::KuttaJoukowski, ForceModel::FreeStream] {
-                let model = VlmResidualModel::new(&mesh).unwrap();
+                let model = VlmResidual::new(&mesh).unwrap();
                 let n = model.n_panels();
                 let gamma = test_gamma(n);
                 let w = test_weights(n);
@@ -274,7 +274,7 @@ fn wind_axis_and_trefftz_gradients_match_central_differences() {
     let s_ref = 3.0;
     for mesh in fd_meshes() {
         for f in fd_flows() {
-            let model = VlmResidualModel::new(&mesh).unwrap();
+            let model = VlmResidual::new(&mesh).unwrap();
             let x = &mesh.vertices;
             let gamma = test_gamma(model.n_panels());
             let lift = |x: &[Vec3], g: &[f64], f: &CompressibleFlow| {
@@ -350,7 +350,7 @@ fn force_vjp_on_collinear_bound_segments_matches_central_differences() {
     let w = WingSpec::rectangular(6.0, 3, 2);
     let mesh = w.half_mesh();
     let f = flow_m03();
-    let model = VlmResidualModel::new(&mesh).unwrap();
+    let model = VlmResidual::new(&mesh).unwrap();
     let n = model.n_panels();
     let gamma = test_gamma(n);
     let weights = test_weights(n);
@@ -380,7 +380,7 @@ fn force_vjp_on_collinear_bound_segments_matches_central_differences() {
 #[test]
 fn incompressible_wrappers_equal_the_general_functions() {
     let mesh = fd_meshes()[0].clone();
-    let model = VlmResidualModel::new(&mesh).unwrap();
+    let model = VlmResidual::new(&mesh).unwrap();
     let x = &mesh.vertices;
     let rf = flexaero_aero::vlm::partials::ResidualFlow {
         speed: 25.0,
@@ -414,7 +414,7 @@ fn incompressible_wrappers_equal_the_general_functions() {
 #[test]
 fn bad_mach_input_is_an_error() {
     let mesh = fd_meshes()[0].clone();
-    let model = VlmResidualModel::new(&mesh).unwrap();
+    let model = VlmResidual::new(&mesh).unwrap();
     let mut f = flow_m03();
     f.mach = MachNumber::Fixed(0.75);
     let e = model.influence_matrix(&mesh.vertices, &f).unwrap_err();
@@ -439,7 +439,8 @@ fn bad_mach_input_is_an_error() {
 // ----- Viscous drag from the mesh -----
 
 use flexaero_aero::viscous::{
-    MeshViscousDrag, SkinFriction, StripSection, ViscousFlow, viscous_drag_coefficient,
+    FormFactorMach, MeshViscousDrag, SkinFriction, StripSection, ViscousFlow,
+    viscous_drag_coefficient,
 };
 
 fn sections(n: usize) -> Vec<StripSection> {
@@ -479,6 +480,7 @@ fn mesh_viscous_strips_match_strip_loads_and_planform_geometry() {
     let secs = sections(ns);
     let tr = SkinFriction {
         transition_x_over_c: 0.1,
+        form_factor_mach: FormFactorMach::Raymer,
     };
     let visc = MeshViscousDrag::new(&mesh, secs.clone(), tr, w.area()).unwrap();
     let strips = visc.strips(&mesh.vertices).unwrap();
@@ -516,17 +518,51 @@ fn mesh_viscous_strips_match_strip_loads_and_planform_geometry() {
     assert!(cd > 0.0);
 }
 
+/// Without the Mach factor the form factor, and so C_D,v, is that of Raymer's option divided
+/// by 1.34 M^0.18 exactly (to round-off, 1e-14): at M = 0.074 (the sailplane at 25 m/s and
+/// 1000 m) Raymer's factor is 0.8387, so leaving it out raises C_D,v by 19.2 %.
+#[test]
+fn leaving_out_the_mach_factor_divides_by_raymers_fit() {
+    let w = wing(4, 3);
+    let mesh = w.half_mesh();
+    let mut vf = viscous_flow();
+    vf.speed = 0.074 * vf.speed_of_sound;
+    let cd = |m: FormFactorMach| {
+        let tr = SkinFriction {
+            transition_x_over_c: 0.1,
+            form_factor_mach: m,
+        };
+        MeshViscousDrag::new(&mesh, sections(mesh.n_span_panels()), tr, 4.0)
+            .unwrap()
+            .drag_coefficient(&mesh.vertices, &vf)
+            .unwrap()
+    };
+    let factor = 1.34 * 0.074f64.powf(0.18);
+    assert!((factor - 0.8387).abs() < 1e-4, "{factor}");
+    let (raymer, none) = (cd(FormFactorMach::Raymer), cd(FormFactorMach::None));
+    assert!(
+        (none * factor / raymer - 1.0).abs() < 1e-14,
+        "{none} {raymer}"
+    );
+}
+
 /// ∂C_D,v/∂X and ∂C_D,v/∂U against central differences (steps 1e-6 m and 1e-3 m/s;
 /// tolerance 1e-6 relative, floor 1e-6 × the largest vertex entry) for the cambered,
 /// twisted, tapered, dihedral wing, half and full span, transition at 10 %, fully turbulent
-/// and fully laminar.
+/// and fully laminar, with and without Raymer's Mach factor of the form factor.
 #[test]
 fn mesh_viscous_drag_gradient_matches_central_differences() {
     let w = wing(4, 3);
     for mesh in [w.half_mesh(), w.full_mesh()] {
-        for k in [0.1, 0.0, 1.0] {
+        for (k, form_factor_mach) in [
+            (0.1, FormFactorMach::Raymer),
+            (0.0, FormFactorMach::Raymer),
+            (1.0, FormFactorMach::Raymer),
+            (0.1, FormFactorMach::None),
+        ] {
             let tr = SkinFriction {
                 transition_x_over_c: k,
+                form_factor_mach,
             };
             let visc =
                 MeshViscousDrag::new(&mesh, sections(mesh.n_span_panels()), tr, 4.0).unwrap();
@@ -593,7 +629,7 @@ fn row_jacobians_contract_to_the_vjps() {
     }
     for mesh in fd_meshes() {
         let f = flow_m03();
-        let model = VlmResidualModel::new(&mesh).unwrap();
+        let model = VlmResidual::new(&mesh).unwrap();
         let n = model.n_panels();
         let x = &mesh.vertices;
         let gamma = test_gamma(n);

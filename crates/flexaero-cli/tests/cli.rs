@@ -232,7 +232,7 @@ fn a_bad_optimisation_bound_is_one_message_before_anything_runs() {
         assert_eq!(o.status.code(), Some(2), "{command}: {}", stderr(&o));
         let e = stderr(&o);
         assert!(
-            e.contains("optimisation.design_variable[0].upper") && e.contains("taper"),
+            e.contains("study.design_variable[0].upper") && e.contains("taper"),
             "{command}: {e}"
         );
         assert_eq!(e.lines().count(), 1, "{e}");

@@ -118,11 +118,24 @@ fn report_recreates_the_page_of_a_run() {
         "report: results/sailplane/report.html"
     );
     assert_eq!(std::fs::read(results.join("report.html")).unwrap(), first);
-    // A folder without results is an error naming the missing file.
+    // A missing folder, and a folder no study wrote, are errors naming them.
     let o = flexaero(&["report", "nowhere"], &dir);
     assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).starts_with("error: nowhere: "), "{}", stderr(&o));
+    std::fs::create_dir_all(dir.join("empty")).unwrap();
+    let o = flexaero(&["report", "empty"], &dir);
+    assert_eq!(o.status.code(), Some(2));
     assert!(
-        stderr(&o).starts_with("error: nowhere/summary.json: "),
+        stderr(&o).starts_with("error: empty: has no study.json"),
+        "{}",
+        stderr(&o)
+    );
+    // A file of the results is missing: the error names it.
+    std::fs::remove_file(results.join("summary.json")).unwrap();
+    let o = flexaero(&["report", "results/sailplane"], &dir);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).starts_with("error: results/sailplane/summary.json: "),
         "{}",
         stderr(&o)
     );

@@ -7,9 +7,7 @@
 //! 42 (density), 50 (speed of sound) and 51 (Sutherland's viscosity).
 
 use crate::CoreError;
-
-/// Sea-level standard gravity g₀ [m/s²].
-pub const G0: f64 = 9.806_65;
+use crate::constants::STANDARD_GRAVITY as G0;
 /// Specific gas constant of air R = R*/M₀ [J/(kg·K)] (R* = 8314.32 J/(kmol·K), M₀ = 28.9644 kg/kmol).
 pub const R_AIR: f64 = 8314.32 / 28.9644;
 /// Ratio of specific heats of air γ [-].

@@ -1,6 +1,9 @@
 //! Shared foundations of flexaero.
 //!
 //! - [`atmosphere`]: the ICAO / U.S. 1976 standard atmosphere (T, p, ρ, a, μ) from 0 to 32 km.
+//! - [`constants`]: physical constants (standard gravity, the one definition of it).
+//! - [`frames`]: the global aerodynamic frame, body, stability and wind axes and the one place
+//!   their conversions live.
 //! - [`bspline`]: clamped uniform B-splines that map design control points to spanwise
 //!   distributions (twist, chord, spar thickness); the map is linear in the control points, so
 //!   [`bspline::BSpline::basis_matrix`] is also its exact Jacobian.
@@ -12,7 +15,9 @@
 
 pub mod atmosphere;
 pub mod bspline;
+pub mod constants;
 pub mod error;
+pub mod frames;
 pub mod ks;
 
 pub use error::CoreError;

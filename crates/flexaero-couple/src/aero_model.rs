@@ -2,9 +2,10 @@
 //!
 //! A coupled pass needs three things of an aerodynamic model: solve the flow about the current
 //! (deformed) meshes of every surface, and give back, per surface, the forces and their
-//! application points ([`PanelForces`]) that the transfer maps to the structure. [`AeroModel`]
-//! is that interface; [`VortexLatticeModel`] (camber-surface [`SurfaceMesh`]es) and
-//! [`PanelMethodModel`] (closed [`PanelMesh`]es) implement it, so every fixed-point solver of
+//! application points ([`PanelForces`]) that the transfer maps to the structure.
+//! [`Aerodynamics`] is that interface; the vortex lattice ([`VortexLatticeSolver`],
+//! camber-surface [`SurfaceMesh`]es) and the panel method ([`PanelMethod`], closed
+//! [`PanelMesh`]es) implement it, so every fixed-point solver of
 //! [`crate::fixed_point`] (Gauss–Seidel/Aitken, Newton–Krylov, serial staggered) runs with
 //! either through [`crate::StaticAeroelastic`].
 //!
@@ -16,9 +17,7 @@
 //! 157, 1998, §3).
 
 use flexaero_aero::panel::{PanelSettings, PanelSolution, PanelSolver};
-use flexaero_aero::{
-    AeroError, FreeStream, PanelForces, VlmSettings, VlmSolution, VortexLatticeSolver,
-};
+use flexaero_aero::{AeroError, FreeStream, PanelForces, VlmSolution, VortexLatticeSolver};
 use flexaero_core::Vec3;
 use flexaero_geom::{PanelMesh, SurfaceMesh};
 use flexaero_struct::{NodalDisplacements, NodalLoads};
@@ -27,7 +26,7 @@ use crate::CoupleError;
 use crate::transfer::{RbfTransfer, SurfaceTransfer, Transfer};
 
 /// An aerodynamic model as the coupled loop sees it: meshes in, per-surface forces out.
-pub trait AeroModel {
+pub trait Aerodynamics {
     /// The geometry of one surface or body.
     type Mesh: Clone;
     /// The full solution, kept for post-processing.
@@ -59,17 +58,8 @@ impl MeshTransfer<SurfaceMesh> for SurfaceTransfer {
     }
 }
 
-/// The vortex-lattice method behind [`AeroModel`] (forces at the bound-vortex midpoints).
-pub struct VortexLatticeModel(pub VortexLatticeSolver);
-
-impl VortexLatticeModel {
-    /// A vortex lattice with `settings`.
-    pub fn new(settings: VlmSettings) -> Self {
-        Self(VortexLatticeSolver::new(settings))
-    }
-}
-
-impl AeroModel for VortexLatticeModel {
+/// The vortex-lattice method behind [`Aerodynamics`] (forces at the bound-vortex midpoints).
+impl Aerodynamics for VortexLatticeSolver {
     type Mesh = SurfaceMesh;
     type Solution = VlmSolution;
     fn solve(
@@ -77,23 +67,23 @@ impl AeroModel for VortexLatticeModel {
         meshes: &[SurfaceMesh],
         flow: &FreeStream,
     ) -> Result<VlmSolution, AeroError> {
-        self.0.solve(meshes, flow)
+        VortexLatticeSolver::solve(self, meshes, flow)
     }
     fn forces(solution: &VlmSolution, surface: usize) -> &PanelForces {
         &solution.surfaces[surface].forces
     }
 }
 
-/// The source–doublet panel method behind [`AeroModel`] (pressure forces −C_p q A n at the panel
+/// The source–doublet panel method behind [`Aerodynamics`] (pressure forces −C_p q A n at the panel
 /// centroids; moments about `moment_point`).
 #[derive(Debug, Clone)]
-pub struct PanelMethodModel {
+pub struct PanelMethod {
     solver: PanelSolver,
     /// Moment reference point \[m\].
     pub moment_point: Vec3,
 }
 
-impl PanelMethodModel {
+impl PanelMethod {
     /// A panel method with `settings`, moments about `moment_point` \[m\].
     pub fn new(settings: PanelSettings, moment_point: Vec3) -> Self {
         Self {
@@ -103,7 +93,7 @@ impl PanelMethodModel {
     }
 }
 
-impl AeroModel for PanelMethodModel {
+impl Aerodynamics for PanelMethod {
     type Mesh = PanelMesh;
     type Solution = PanelSolution;
     fn solve(

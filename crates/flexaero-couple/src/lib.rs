@@ -4,7 +4,7 @@
 //!   rigid-link beam-to-lattice scheme [`transfer::BeamToLattice`], the radial-basis-function
 //!   scheme [`transfer::RbfTransfer`] (Wendland C2 plus a linear polynomial) and the case-file
 //!   choice between them, [`transfer::TransferKind`].
-//! - [`aero_model`]: the one aerodynamic interface of the coupled loop, [`aero_model::AeroModel`],
+//! - [`aero_model`]: the one aerodynamic interface of the coupled loop, [`aero_model::Aerodynamics`],
 //!   with the vortex lattice and the panel method behind it, and the thick-wing panel transfer
 //!   [`aero_model::PanelWingTransfer`].
 //! - [`fixed_point`]: discipline-agnostic coupled solvers — block Gauss–Seidel with Aitken
@@ -25,12 +25,11 @@ pub mod static_aeroelastic;
 pub mod transfer;
 pub mod typical_section;
 
-pub use aero_model::{
-    AeroModel, MeshTransfer, PanelMethodModel, PanelWingTransfer, VortexLatticeModel,
-};
+pub use aero_model::{Aerodynamics, MeshTransfer, PanelMethod, PanelWingTransfer};
 pub use fixed_point::{CouplingMethod, CouplingSettings, CouplingStatus, DivergenceReason};
 pub use static_aeroelastic::{
-    FlexibleSurface, StaticAeroelastic, StaticAeroelasticModel, StaticAeroelasticSolution,
+    AeroelasticConfiguration, FlexibleSurface, StaticAeroelastic, StaticAeroelasticSolution,
+    StaticLoadCase,
 };
 
 /// Errors of the coupling crate.

@@ -6,24 +6,30 @@
 //! panel forces to the beams and add the fixed loads (weight), and solve each beam. The
 //! equilibrium u = G(u) is found by [`crate::fixed_point`]'s solvers.
 //!
-//! The aerodynamics is any [`AeroModel`]: the vortex lattice ([`VortexLatticeModel`], the
-//! default type parameters) or the panel method ([`crate::aero_model::PanelMethodModel`] on
+//! The aerodynamics is any [`Aerodynamics`]: the vortex lattice ([`VortexLatticeSolver`], the
+//! default type parameters) or the panel method ([`crate::aero_model::PanelMethod`] on
 //! thick wings and bodies, with [`crate::aero_model::PanelWingTransfer`]).
+//!
+//! The configuration ([`AeroelasticConfiguration`]) holds no flight condition: every solve
+//! takes its [`StaticLoadCase`] (free stream and gravity), so one solver with its factored
+//! stiffnesses serves a polar, a sweep of speeds or an optimisation.
 
-use flexaero_aero::{AeroError, FreeStream, VlmSettings, VlmSolution};
+use flexaero_aero::{AeroError, FreeStream, VlmSettings, VlmSolution, VortexLatticeSolver};
+use flexaero_core::Vec3;
 use flexaero_geom::SurfaceMesh;
 use flexaero_struct::{
     BeamElement, BeamElementKind, BeamModel, LinearBeamSolver, NodalDisplacements, NodalLoads,
 };
 
 use crate::CoupleError;
-use crate::aero_model::{AeroModel, MeshTransfer, VortexLatticeModel};
+use crate::aero_model::{Aerodynamics, MeshTransfer};
 use crate::fixed_point::{
     CouplingSettings, CouplingStatus, DivergenceReason, FixedPointMap, solve_fixed_point,
 };
 use crate::transfer::SurfaceTransfer;
 
-/// A lifting surface whose structure deforms: its beam, its transfer and its fixed loads.
+/// A lifting surface whose structure deforms: its beam, its transfer and whether it carries
+/// its own weight.
 ///
 /// `E` is the beam element kind: the tubular [`BeamElement`] by default, or
 /// [`flexaero_struct::SectionBeamElement`] for coupled composite sections (e.g. a CAS box
@@ -31,20 +37,34 @@ use crate::transfer::SurfaceTransfer;
 /// stiffness, so every element kind runs through the same solvers and transfers.
 #[derive(Debug, Clone)]
 pub struct FlexibleSurface<T = SurfaceTransfer, E = BeamElement> {
-    /// Index of the surface in [`StaticAeroelasticModel::meshes`].
+    /// Index of the surface in [`AeroelasticConfiguration::meshes`].
     pub surface: usize,
     /// The beam model of the surface's spar or torsion box.
     pub beam: BeamModel<E>,
     /// The displacement and load transfer between the beam and the surface's lattice.
     pub transfer: T,
-    /// Loads that do not depend on the deformation, e.g. the structure's weight [N, N m].
-    pub fixed_loads: NodalLoads,
+    /// Apply the beam's weight (consistent with its mass distribution,
+    /// [`BeamModel::gravity_loads`]) under the load case's gravity.
+    pub weight: bool,
+    /// Loads that depend neither on the deformation nor on the flight condition (point
+    /// loads of a test, a fixed thrust) [N, N m]; usually zero.
+    pub applied_loads: NodalLoads,
+}
+
+/// The steady load case of a static solution.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticLoadCase {
+    /// The free stream the aerodynamics sees.
+    pub free_stream: FreeStream,
+    /// Body-force acceleration of the structure's weight [m/s²], global frame, e.g.
+    /// (0, 0, −n g₀) in a pull-up at load factor n.
+    pub gravity: Vec3,
 }
 
 /// All surfaces of a vehicle (undeformed) and the flexible ones among them; `M` is the aero
 /// mesh type, `T` the transfer of a flexible surface, `E` its beam element kind.
 #[derive(Debug, Clone)]
-pub struct StaticAeroelasticModel<M = SurfaceMesh, T = SurfaceTransfer, E = BeamElement> {
+pub struct AeroelasticConfiguration<M = SurfaceMesh, T = SurfaceTransfer, E = BeamElement> {
     /// Undeformed aero meshes of every surface; surfaces not listed in `flexible` stay rigid.
     pub meshes: Vec<M>,
     /// The flexible surfaces.
@@ -73,32 +93,32 @@ pub struct StaticAeroelasticSolution<M = SurfaceMesh, S = VlmSolution> {
 /// The solver: owns the factored beam stiffnesses and the aerodynamic model `A` (by default
 /// the vortex lattice) with its workspace; `E` is the beam element kind of the model.
 pub struct StaticAeroelastic<
-    A: AeroModel = VortexLatticeModel,
+    A: Aerodynamics = VortexLatticeSolver,
     T = SurfaceTransfer,
     E: BeamElementKind = BeamElement,
 > {
-    model: StaticAeroelasticModel<A::Mesh, T, E>,
+    model: AeroelasticConfiguration<A::Mesh, T, E>,
     beams: Vec<LinearBeamSolver>,
     aero: A,
     settings: CouplingSettings,
 }
 
-impl<E: BeamElementKind> StaticAeroelastic<VortexLatticeModel, SurfaceTransfer, E> {
+impl<E: BeamElementKind> StaticAeroelastic<VortexLatticeSolver, SurfaceTransfer, E> {
     /// The vortex-lattice coupled solver; assembles and factors each beam once.
     pub fn new(
-        model: StaticAeroelasticModel<SurfaceMesh, SurfaceTransfer, E>,
+        model: AeroelasticConfiguration<SurfaceMesh, SurfaceTransfer, E>,
         vlm: VlmSettings,
         settings: CouplingSettings,
     ) -> Result<Self, CoupleError> {
-        Self::with_aero(model, VortexLatticeModel::new(vlm), settings)
+        Self::with_aero(model, VortexLatticeSolver::new(vlm), settings)
     }
 }
 
-impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroelastic<A, T, E> {
+impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroelastic<A, T, E> {
     /// The coupled solver with the aerodynamic model `aero`; assembles and factors each beam
     /// once.
     pub fn with_aero(
-        model: StaticAeroelasticModel<A::Mesh, T, E>,
+        model: AeroelasticConfiguration<A::Mesh, T, E>,
         aero: A,
         settings: CouplingSettings,
     ) -> Result<Self, CoupleError> {
@@ -116,15 +136,14 @@ impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroelast
     }
 
     /// The model solved.
-    pub fn model(&self) -> &StaticAeroelasticModel<A::Mesh, T, E> {
+    pub fn model(&self) -> &AeroelasticConfiguration<A::Mesh, T, E> {
         &self.model
     }
 
-    /// The static aeroelastic equilibrium in the free stream `flow`, starting from the
-    /// undeformed shape.
+    /// The static aeroelastic equilibrium under `load`, starting from the undeformed shape.
     pub fn solve(
         &mut self,
-        flow: &FreeStream,
+        load: &StaticLoadCase,
     ) -> Result<StaticAeroelasticSolution<A::Mesh, A::Solution>, CoupleError> {
         let n_dof: Vec<usize> = self
             .model
@@ -133,11 +152,24 @@ impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroelast
             .map(|f| 6 * f.beam.nodes.len())
             .collect();
         let settings = self.settings;
+        let weights: Vec<NodalLoads> = self
+            .model
+            .flexible
+            .iter()
+            .map(|f| {
+                let mut loads = f.applied_loads.clone();
+                if f.weight {
+                    loads += &f.beam.gravity_loads(load.gravity);
+                }
+                loads
+            })
+            .collect();
         let mut map = Loop {
             model: &self.model,
             beams: &self.beams,
             aero: &mut self.aero,
-            flow,
+            flow: &load.free_stream,
+            weights: &weights,
             n_dof: &n_dof,
             last: None,
         };
@@ -208,17 +240,18 @@ impl<M, S> LoopState<M, S> {
     }
 }
 
-struct Loop<'a, A: AeroModel, T, E> {
-    model: &'a StaticAeroelasticModel<A::Mesh, T, E>,
+struct Loop<'a, A: Aerodynamics, T, E> {
+    model: &'a AeroelasticConfiguration<A::Mesh, T, E>,
     beams: &'a [LinearBeamSolver],
     aero: &'a mut A,
     flow: &'a FreeStream,
+    weights: &'a [NodalLoads],
     n_dof: &'a [usize],
     /// The state of the last pass whose outputs were all finite.
     last: Option<LoopState<A::Mesh, A::Solution>>,
 }
 
-impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
+impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
     fn evaluate(&mut self, u: &[f64]) -> Result<LoopState<A::Mesh, A::Solution>, CoupleError> {
         let mut meshes = self.model.meshes.clone();
         let mut offset = 0;
@@ -230,12 +263,12 @@ impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
         let aero = self.aero.solve(&meshes, self.flow)?;
         let mut loads = Vec::with_capacity(self.model.flexible.len());
         let mut displacements = Vec::with_capacity(self.model.flexible.len());
-        for (f, beam) in self.model.flexible.iter().zip(self.beams) {
+        for ((f, beam), weight) in self.model.flexible.iter().zip(self.beams).zip(self.weights) {
             let mut l = f.transfer.loads(A::forces(&aero, f.surface));
-            for (a, b) in l.force.iter_mut().zip(&f.fixed_loads.force) {
+            for (a, b) in l.force.iter_mut().zip(&weight.force) {
                 *a += b;
             }
-            for (a, b) in l.moment.iter_mut().zip(&f.fixed_loads.moment) {
+            for (a, b) in l.moment.iter_mut().zip(&weight.moment) {
                 *a += b;
             }
             displacements.push(beam.solve(&l)?);
@@ -250,7 +283,7 @@ impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
     }
 }
 
-impl<A: AeroModel, T: MeshTransfer<A::Mesh>, E> FixedPointMap for Loop<'_, A, T, E> {
+impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> FixedPointMap for Loop<'_, A, T, E> {
     type Error = CoupleError;
 
     fn apply(&mut self, u: &[f64]) -> Result<Vec<f64>, CoupleError> {

@@ -3,7 +3,7 @@
 //! attack, speed, element wall thickness, twist control points and taper (the last two move
 //! the mesh, the beam nodes and the spar radii together).
 
-use flexaero_aero::viscous::{MeshViscousDrag, SkinFriction, StripSection};
+use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, StripSection};
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
 use flexaero_couple::adjoint::{AdjointFunction, CoupledResidual, DesignInputs, MeshBeamMap};
@@ -88,6 +88,7 @@ fn case() -> (CoupledResidual, DesignInputs) {
         sections,
         SkinFriction {
             transition_x_over_c: 0.05,
+            form_factor_mach: FormFactorMach::Raymer,
         },
         1.0,
     )

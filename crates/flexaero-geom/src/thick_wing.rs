@@ -119,3 +119,28 @@ impl SurfaceDefinition {
         Ok(mesh)
     }
 }
+
+/// The camber mesh of a thick wing built by [`SurfaceDefinition::build_thick`] (deformed or
+/// not): vertex (i, j) is the mean of node rows `n_c − 1 − i` (lower) and `n_c − 1 + i`
+/// (upper) of column j, exactly the camber mesh of the same definition for the undeformed
+/// wing. `camber` gives the layout (name, node counts, symmetry); `None` when `thick` does
+/// not have the node grid of that layout.
+pub fn camber_of_thick(
+    camber: &crate::SurfaceMesh,
+    thick: &PanelMesh,
+) -> Option<crate::SurfaceMesh> {
+    let (nc, ns) = (camber.n_chord_nodes, camber.n_span_nodes);
+    let le = nc.checked_sub(1)?;
+    if thick.nodes.len() < (2 * nc - 1) * ns {
+        return None;
+    }
+    let mut out = camber.clone();
+    for i in 0..nc {
+        for j in 0..ns {
+            let lower = thick.nodes[(le - i) * ns + j];
+            let upper = thick.nodes[(le + i) * ns + j];
+            out.vertices[i * ns + j] = 0.5 * (lower + upper);
+        }
+    }
+    Some(out)
+}

@@ -6,15 +6,19 @@ use std::hint::black_box;
 use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
+use flexaero::analysis::coupling_settings;
 use flexaero::samples::sailplane_wing_mesh;
-use flexaero::{Model, run_static};
+use flexaero::{FlightCondition, Vehicle, run_static};
 
 fn coupled(c: &mut Criterion) {
     let mut group = c.benchmark_group("coupled_static");
     for (ny, nx) in [(4, 2), (11, 3), (26, 5), (51, 9)] {
-        let model = Model::build(&sailplane_wing_mesh(ny, nx), Path::new(".")).unwrap();
+        let case = sailplane_wing_mesh(ny, nx);
+        let vehicle = Vehicle::build(&case, Path::new(".")).unwrap();
+        let flight = FlightCondition::from_case(&case.flight).unwrap();
+        let settings = coupling_settings(&case.coupling);
         group.bench_function(format!("{ny}x{nx}"), |b| {
-            b.iter(|| black_box(run_static(black_box(&model)).unwrap()))
+            b.iter(|| black_box(run_static(black_box(&vehicle), &flight, settings).unwrap()))
         });
     }
     group.finish();

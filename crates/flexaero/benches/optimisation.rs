@@ -6,13 +6,15 @@ use std::path::Path;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use flexaero::case::Case;
-use flexaero::optimisation::problem::AerostructuralProblem;
-use flexaero::optimisation::run::optimise;
+use flexaero::studies::optimisation::run::optimise;
+use flexaero::studies::optimisation::{AerostructuralProblem, OptimisationStudy};
+use flexaero::study::registry::parse_settings;
 
 fn problem() -> AerostructuralProblem {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
     let case = Case::from_file(&dir.join("sailplane-sink-speed.toml")).unwrap();
-    AerostructuralProblem::new(&case, &dir).unwrap()
+    let settings = parse_settings::<OptimisationStudy>(&case).unwrap();
+    AerostructuralProblem::new(&case, &settings, &dir).unwrap()
 }
 
 fn bench(c: &mut Criterion) {

@@ -1,39 +1,42 @@
 //! flexaero: the library users call.
 //!
-//! `case.toml` ──[`case::Case`]──▶ [`model::Model`] ──[`study::run_static`]──▶
-//! [`study::StaticResult`] ──[`writers`]──▶ `results/<case>/summary.json`, `spanwise.csv`.
+//! `case.toml` ──[`case::Case`]──▶ [`vehicle::Vehicle`] + [`vehicle::FlightCondition`]
+//! ──[`study::Registry`] → a [`study::Study`]──▶ its typed output ──▶ `results/<case>/`
+//! (the study's files, `report.html`, `study.json`, written atomically).
 //!
-//! - [`case`]: the typed, strictly parsed and validated case file; [`schema`] prints its
-//!   reference from the same doc comments.
-//! - [`model`]: geometry, aero meshes, beams, transfers and the flight condition from a case.
-//! - [`study`]: the static aeroelastic study and its reduction to coefficients, stresses,
-//!   failure, mass, deflection and twist.
-//! - [`samples`]: canonical models (the sailplane wing) shared by tests, benches and docs.
-//! - [`writers`]: atomic result folders (JSON, CSV, `geometry.json`, VTK, HTML report).
-//! - [`report`]: the self-contained `report.html`; each study adds [`report::ReportSection`]s.
-//! - [`vtk`]: ParaView `.vtu`/`.pvd` output of the aero mesh and the beams.
-//! - [`sweep`]: parameter grids over dotted case keys, run in parallel.
-//! - [`optimisation`]: gradient-based design optimisation (`[optimisation]`): design
-//!   variables on the case, the coupled adjoint's exact gradients, NLopt drivers, the SQLite
-//!   history and the baseline-versus-optimum results.
-//! - [`tailoring`]: the F1 rear-wing tailoring study (sweeps, surrogate optimisation of the
-//!   skin lamination parameters, stacking recovery, car performance).
+//! - [`case`]: the typed, strictly parsed and validated case file; it knows neither the
+//!   vehicle nor the studies (`[study]` names one by its kind). [`schema`] prints its
+//!   reference, with every registered study's settings.
+//! - [`vehicle`]: geometry, aero meshes, beams, transfers and reference values from a case;
+//!   the flight condition, passed to every analysis.
+//! - [`analysis`]: the static aeroelastic analysis every study builds on and its reduction to
+//!   coefficients, stresses, failure, mass, deflection and twist.
+//! - [`study`]: the plug-in interface ([`study::Study`], [`study::StudyOutput`],
+//!   [`study::Outcome`]) and the [`study::Registry`] the command line, reports, sweeps,
+//!   histories and the Python bindings dispatch through.
+//! - [`studies`]: the shipped studies (static, sweep, polar, optimisation), one module each.
+//! - [`report`]: the self-contained `report.html` framework (sections, SVG plots).
+//! - [`results`]: atomic result folders and the ParaView writer.
+//! - [`samples`]: canonical cases (the sailplane wing) shared by tests, benches and docs.
+
+// `!(x > 0.0)` is the deliberate NaN-rejecting form of the input checks.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod airfoils;
+pub mod analysis;
 pub mod case;
 pub mod error;
-pub mod model;
-pub mod optimisation;
+pub mod markup;
 pub mod report;
+pub mod results;
 pub mod samples;
 pub mod schema;
+pub mod studies;
 pub mod study;
-pub mod sweep;
-pub mod tailoring;
-pub mod vtk;
-pub mod writers;
+pub mod vehicle;
 
+pub use analysis::{StaticAnalysis, StaticResult, StaticSummary, run_static};
 pub use case::Case;
 pub use error::FlexaeroError;
-pub use model::Model;
-pub use study::{StaticResult, StaticSummary, run_static};
+pub use studies::registry;
+pub use vehicle::{FlightCondition, Vehicle};

@@ -1,26 +1,74 @@
 //! The case-file reference printed by `flexaero schema`, generated from the doc comments of
-//! the case types (through their JSON schema), so it cannot drift from the parser.
+//! the case types and of every registered study's settings (through their JSON schemas), so
+//! it cannot drift from the parsers.
 
 use std::fmt::Write as _;
 
 use serde_json::Value;
 
 use crate::case::Case;
+use crate::study::Registry;
 
-/// The JSON schema of the case file.
-pub fn case_json_schema() -> Value {
-    serde_json::to_value(schemars::schema_for!(Case)).unwrap_or(Value::Null)
+/// The JSON schema of the case file, with `[study]` one of the registered studies' settings
+/// (`oneOf`, each with its `kind`).
+pub fn case_json_schema(registry: &Registry) -> Value {
+    let mut schema = serde_json::to_value(schemars::schema_for!(Case)).unwrap_or(Value::Null);
+    let studies: Vec<Value> = registry
+        .studies()
+        .map(|s| {
+            let mut settings = serde_json::to_value(s.settings_schema()).unwrap_or(Value::Null);
+            if let Some(obj) = settings.as_object_mut() {
+                obj.remove("$schema");
+                obj.insert("description".into(), Value::from(s.summary()));
+                let props = obj
+                    .entry("properties")
+                    .or_insert_with(|| Value::Object(Default::default()));
+                if let Some(p) = props.as_object_mut() {
+                    p.insert("kind".into(), serde_json::json!({ "const": s.kind() }));
+                }
+                let required = obj
+                    .entry("required")
+                    .or_insert_with(|| Value::Array(Vec::new()));
+                if let Some(r) = required.as_array_mut() {
+                    r.push(Value::from("kind"));
+                }
+            }
+            settings
+        })
+        .collect();
+    if let Some(p) = schema
+        .get_mut("properties")
+        .and_then(|p| p.get_mut("study"))
+    {
+        *p = serde_json::json!({
+            "description": "The study to run, by its kind (absent: one static analysis).",
+            "oneOf": studies
+        });
+    }
+    schema
 }
 
-/// The case reference as plain text: every table and key, its type, default and description.
-pub fn case_reference() -> String {
-    let schema = case_json_schema();
+/// The case reference as plain text: every table and key, its type, default and description;
+/// then, for every registered study, the keys of its `[study]` table.
+pub fn case_reference(registry: &Registry) -> String {
+    let schema = serde_json::to_value(schemars::schema_for!(Case)).unwrap_or(Value::Null);
     let defs = schema.get("$defs").cloned().unwrap_or(Value::Null);
     let mut out = String::from(
         "flexaero case file reference (TOML). Unknown keys are errors; keys with units carry \
          them in their names.\n",
     );
     render_object(&mut out, "", &schema, &defs);
+    for study in registry.studies() {
+        let settings = serde_json::to_value(study.settings_schema()).unwrap_or(Value::Null);
+        let defs = settings.get("$defs").cloned().unwrap_or(Value::Null);
+        let _ = writeln!(
+            out,
+            "\n[study] kind = \"{}\"\n  {}",
+            study.kind(),
+            study.summary()
+        );
+        render_keys(&mut out, "study", &settings, &defs);
+    }
     out
 }
 
@@ -92,6 +140,21 @@ fn type_name(v: &Value, defs: &Value) -> String {
 
 fn render_object(out: &mut String, path: &str, v: &Value, defs: &Value) {
     let r = resolve(v, defs);
+    if r.get("properties").and_then(Value::as_object).is_none() {
+        return;
+    }
+    if !path.is_empty() {
+        let _ = writeln!(out, "\n[{path}]");
+        if let Some(d) = r.get("description").and_then(Value::as_str) {
+            let _ = writeln!(out, "  {}", d.replace('\n', " "));
+        }
+    }
+    render_keys(out, path, v, defs);
+}
+
+/// The keys of a table (without its heading), then its sub-tables.
+fn render_keys(out: &mut String, path: &str, v: &Value, defs: &Value) {
+    let r = resolve(v, defs);
     let Some(props) = r.get("properties").and_then(Value::as_object) else {
         return;
     };
@@ -100,12 +163,6 @@ fn render_object(out: &mut String, path: &str, v: &Value, defs: &Value) {
         .and_then(Value::as_array)
         .map(|a| a.iter().filter_map(Value::as_str).collect())
         .unwrap_or_default();
-    if !path.is_empty() {
-        let _ = writeln!(out, "\n[{path}]");
-        if let Some(d) = r.get("description").and_then(Value::as_str) {
-            let _ = writeln!(out, "  {}", d.replace('\n', " "));
-        }
-    }
     let mut nested = Vec::new();
     for (key, prop) in props {
         let target = resolve(prop, defs);

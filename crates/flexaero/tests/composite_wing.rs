@@ -5,8 +5,11 @@
 
 use std::path::Path;
 
-use flexaero::case::{CouplingMethodKind, StructureKind, TransferSpec};
-use flexaero::{Case, Model, run_static};
+use flexaero::analysis::{StaticResult, coupling_settings};
+use flexaero::case::{
+    CompositeBox, CouplingMethodKind, Spar, Structure, StructureKind, TransferSpec,
+};
+use flexaero::{Case, FlexaeroError, FlightCondition, Vehicle};
 use flexaero_aero::{FreeStream, VlmSettings};
 use flexaero_couple::{CouplingSettings, CouplingStatus, StaticAeroelastic};
 use flexaero_struct::laminate::{LaminationParameters, PlyMaterial};
@@ -26,8 +29,38 @@ fn f1_text_with(from: &str, to: &str) -> String {
     .replace(from, to)
 }
 
+/// A case's vehicle, flight condition and coupled-solver settings.
+struct Model {
+    vehicle: Vehicle,
+    flight: FlightCondition,
+    coupling: CouplingSettings,
+}
+
+fn try_build(case: &Case) -> Result<Model, FlexaeroError> {
+    Ok(Model {
+        vehicle: Vehicle::build(case, Path::new("."))?,
+        flight: FlightCondition::from_case(&case.flight)?,
+        coupling: coupling_settings(&case.coupling),
+    })
+}
+
 fn build(case: &Case) -> Model {
-    Model::build(case, Path::new(".")).unwrap()
+    try_build(case).unwrap()
+}
+
+fn run_static(m: &Model) -> Result<StaticResult, FlexaeroError> {
+    flexaero::run_static(&m.vehicle, &m.flight, m.coupling)
+}
+
+fn structure(case: &mut Case) -> &mut Structure {
+    case.surface[0].structure.as_mut().unwrap()
+}
+
+fn composite_box(case: &mut Case) -> &mut CompositeBox {
+    match &mut structure(case).spar {
+        Spar::CompositeBox(b) => b,
+        Spar::Tube(_) => panic!("the F1 wing is a composite box"),
+    }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -41,12 +74,12 @@ fn upright_box_wing(v: [f64; 4]) -> Case {
     let s = &mut case.surface[0];
     s.inverted = false;
     s.twist_deg = vec![0.0];
-    let st = s.structure.as_mut().unwrap();
+    let st = structure(&mut case);
     st.include_weight = false;
     // Clamped at the root (not at the shipped case's pillars): the closed forms below are
     // those of a cantilever from y = 0.
     st.pillar_y_m = 0.0;
-    st.skin.as_mut().unwrap().lamination_parameters = Some(v);
+    composite_box(&mut case).skin.lamination_parameters = Some(v);
     case.flight.alpha_deg = 6.0;
     case.flight.speed_m_s = 50.0;
     case.aero.viscous = false;
@@ -66,10 +99,10 @@ fn shipped_f1_case_is_an_inverted_composite_box_making_downforce() {
     assert_eq!((s.span_m, s.root_chord_m, s.taper), (1.0, 0.2, 1.0));
     assert!(s.inverted && s.symmetric);
     let st = s.structure.as_ref().unwrap();
-    assert_eq!(st.kind, StructureKind::CompositeBox);
+    assert_eq!(st.kind(), StructureKind::CompositeBox);
     // Two central pillars at ±0.1 m.
     assert_eq!(st.pillar_y_m, 0.1);
-    let skin = st.skin.as_ref().unwrap();
+    let skin = &st.composite_box().unwrap().skin;
     assert_eq!((skin.n_plies, skin.ply_thickness_m), (2, 0.075e-3));
     // [0/90]: V1 = (cos 0 + cos 180°)/2 = 0, V3 = (cos 0 + cos 360°)/2 = 1, V2 = V4 = 0.
     let v = lamination_parameters(&[0.0, 90.0]);
@@ -109,7 +142,7 @@ fn composite_failure_index_grows_with_the_load() {
     // downforce: the 60 m/s / 30 m/s ratios agree within 3 % (the load shape and the
     // deformation change a little with speed).
     let mut case = f1_case();
-    case.surface[0].structure.as_mut().unwrap().include_weight = false;
+    structure(&mut case).include_weight = false;
     let at = |speed: f64| {
         let mut c = case.clone();
         c.flight.speed_m_s = speed;
@@ -129,7 +162,7 @@ fn uncoupled_composite_box_equals_the_thin_walled_closed_forms_and_its_solution(
     // [0/90] skins (V2 = V4 = 0): no bending–twist or extension–twist coupling.
     let case = upright_box_wing([0.0, 0.0, 1.0, 0.0]);
     let model = build(&case);
-    let st = &model.structures[0];
+    let st = &model.vehicle.structures[0];
     let ply = PlyMaterial::t300_5208_with_thickness(0.075e-3);
     let u = ply.invariants();
     let h_lam = 2.0 * 0.075e-3;
@@ -149,7 +182,7 @@ fn uncoupled_composite_box_equals_the_thin_walled_closed_forms_and_its_solution(
     let skin_axial = a11 - a12 * a12 / a11;
     let web_axial = w11 - w12 * w12 / w11;
     for (e, element) in st.beam.elements.iter().enumerate() {
-        let b = &st.boxes[e];
+        let b = &st.boxes()[e];
         let ElementSection::Coupled { stiffness, .. } = element.section else {
             panic!("element {e} is not a coupled section");
         };
@@ -179,7 +212,7 @@ fn uncoupled_composite_box_equals_the_thin_walled_closed_forms_and_its_solution(
         assert!(stiffness.extension_twist().abs() < 1e-12 * (ea * gj).sqrt());
     }
     // The same model with the diagonal closed-form section solves to the same state.
-    let mut diagonal = model.coupled.clone();
+    let mut diagonal = model.vehicle.lattice.clone();
     for element in &mut diagonal.flexible[0].beam.elements {
         if let ElementSection::Coupled { stiffness, .. } = &mut element.section {
             *stiffness = flexaero_struct::CoupledSectionStiffness::diagonal(
@@ -193,10 +226,10 @@ fn uncoupled_composite_box_equals_the_thin_walled_closed_forms_and_its_solution(
     let solve = |m| {
         StaticAeroelastic::new(m, VlmSettings::default(), model.coupling)
             .unwrap()
-            .solve(&model.flight.free_stream)
+            .solve(&model.flight.load_case())
             .unwrap()
     };
-    let (a, b) = (solve(model.coupled.clone()), solve(diagonal));
+    let (a, b) = (solve(model.vehicle.lattice.clone()), solve(diagonal));
     assert!(matches!(a.status, CouplingStatus::Converged));
     let tip = a.displacements[0].translation.len() - 1;
     // Coupling entries of order 1e-12 relative and a 1e-8 coupling tolerance: 1e-7.
@@ -221,7 +254,7 @@ fn forward_fibres_wash_out_and_the_tip_load_twist_is_the_closed_form_cantilever(
     let v = lamination_parameters(&[30.0, 30.0]);
     let case = upright_box_wing(v);
     let model = build(&case);
-    let s = model.structures[0].beam.elements[0].section;
+    let s = model.vehicle.structures[0].beam.elements[0].section;
     let ElementSection::Coupled { stiffness, .. } = s else {
         panic!("coupled section expected")
     };
@@ -233,13 +266,13 @@ fn forward_fibres_wash_out_and_the_tip_load_twist_is_the_closed_form_cantilever(
     // Replace the aero load by a tip force P up: the coupled loop with a vanishing density
     // (aero forces ∝ ρ = 2.2e-308) solves K u = f_tip.
     let p = 100.0;
-    let mut coupled = model.coupled.clone();
+    let mut coupled = model.vehicle.lattice.clone();
     let n = coupled.flexible[0].beam.nodes.len();
     let mut loads = NodalLoads::zeros(n);
     loads.force[n - 1].z = p;
-    coupled.flexible[0].fixed_loads = loads;
-    let mut flow = model.flight.free_stream;
-    flow.density = f64::MIN_POSITIVE;
+    coupled.flexible[0].applied_loads = loads;
+    let mut flow = model.flight.load_case();
+    flow.free_stream.density = f64::MIN_POSITIVE;
     for method in [
         flexaero_couple::CouplingMethod::GaussSeidelAitken,
         flexaero_couple::CouplingMethod::NewtonKrylov,
@@ -359,13 +392,13 @@ fn every_coupled_solver_and_both_transfers_run_the_composite_wing() {
 fn composite_box_mass_is_the_wall_and_core_mass() {
     let mut case = f1_case();
     let core_density = 52.0;
-    case.surface[0].structure.as_mut().unwrap().core = Some(flexaero::case::FoamCoreCase {
+    composite_box(&mut case).core = Some(flexaero::case::FoamCoreCase {
         youngs_modulus_pa: 70e6,
         shear_modulus_pa: 20e6,
         density_kg_m3: core_density,
     });
     let model = build(&case);
-    let b = model.structures[0].boxes[0];
+    let b = model.vehicle.structures[0].boxes()[0];
     // Untapered wing, one section: m = span × [ρ_ply (2 b t_skin + 2 h t_web) + ρ_core b h],
     // both halves (span 1 m), t = 2 × 0.075 mm for skins and webs.
     let t = 2.0 * 0.075e-3;
@@ -379,7 +412,7 @@ fn composite_box_mass_is_the_wall_and_core_mass() {
     );
     // Box width (0.55 − 0.15) c; height from the S1223's thickness at the spars less a skin.
     assert!(rel(b.width, 0.4 * 0.2) < 1e-12);
-    let airfoil = &model.surfaces[0].definition.airfoil;
+    let airfoil = &model.vehicle.surfaces[0].definition.airfoil;
     let h = 0.5 * (airfoil.thickness(0.15) + airfoil.thickness(0.55)) * 0.2 - t;
     assert!(rel(b.height, h) < 1e-12);
 }
@@ -415,9 +448,16 @@ fn half_and_full_span_composite_wings_twist_alike() {
 #[test]
 fn composite_box_keys_are_checked_with_key_value_and_range() {
     let err = |case: &Case| case.validate().unwrap_err().to_string();
-    let mut c = f1_case();
-    c.surface[0].structure.as_mut().unwrap().skin = None;
-    assert!(err(&c).contains("surface[0].structure.skin"), "{}", err(&c));
+    let parse_err = |text: &str| Case::from_toml(text, "t").unwrap_err().to_string();
+    // Keys a kind needs or does not take are errors of the parser, with the table's line.
+    let e = parse_err(&f1_text_with(
+        "[surface.structure.skin]\nn_plies = 2\nply_thickness_m = 0.075e-3\nlamination_parameters = [0.0, 0.0, 1.0, 0.0]\n",
+        "",
+    ));
+    assert!(
+        e.contains("skin") && e.contains("is required for kind = \"composite-box\""),
+        "{e}"
+    );
     let mut c = f1_case();
     skin(&mut c).lamination_parameters = Some([0.9, 0.9, 0.0, 0.0]);
     let e = err(&c);
@@ -425,15 +465,16 @@ fn composite_box_keys_are_checked_with_key_value_and_range() {
         e.contains("surface[0].structure.skin.lamination_parameters") && e.contains("feasible"),
         "{e}"
     );
+    let e = parse_err(&f1_text_with(
+        "kind = \"composite-box\"\n",
+        "kind = \"composite-box\"\nwall_thickness_m = [0.001]\n",
+    ));
+    assert!(
+        e.contains("wall_thickness_m is used only by kind = \"tube\""),
+        "{e}"
+    );
     let mut c = f1_case();
-    c.surface[0].structure.as_mut().unwrap().wall_thickness_m = vec![0.001];
-    assert!(err(&c).contains("wall_thickness_m"), "{}", err(&c));
-    let mut c = f1_case();
-    c.surface[0]
-        .structure
-        .as_mut()
-        .unwrap()
-        .rear_spar_chord_fraction = Some(0.1);
+    composite_box(&mut c).rear_spar_chord_fraction = 0.1;
     let e = err(&c);
     assert!(
         e.contains("rear_spar_chord_fraction") && e.contains("0.1"),
@@ -443,25 +484,26 @@ fn composite_box_keys_are_checked_with_key_value_and_range() {
     skin(&mut c).n_plies = 0;
     assert!(err(&c).contains("skin.n_plies"), "{}", err(&c));
     // A tube needs its wall thickness and takes no box keys.
-    let mut c = Case::default_case();
-    c.surface[0]
-        .structure
-        .as_mut()
-        .unwrap()
-        .wall_thickness_m
-        .clear();
-    assert!(err(&c).contains("wall_thickness_m") && err(&c).contains("tube"));
-    let mut c = Case::default_case();
-    c.surface[0]
-        .structure
-        .as_mut()
-        .unwrap()
-        .front_spar_chord_fraction = Some(0.2);
-    assert!(err(&c).contains("front_spar_chord_fraction"));
+    let e = parse_err(&flexaero::case::DEFAULT_CASE.replace(
+        "wall_thickness_m = [0.0044, 0.0044, 0.0044, 0.0044, 0.0044]\n",
+        "",
+    ));
+    assert!(
+        e.contains("wall_thickness_m is required for kind = \"tube\""),
+        "{e}"
+    );
+    let e = parse_err(&flexaero::case::DEFAULT_CASE.replace(
+        "kind = \"tube\"\n",
+        "kind = \"tube\"\nfront_spar_chord_fraction = 0.2\n",
+    ));
+    assert!(
+        e.contains("front_spar_chord_fraction is used only by kind"),
+        "{e}"
+    );
     // Inverted panel wings are refused, naming the key.
     let mut c = f1_case();
     c.aero.kind = flexaero::case::AeroKind::Panel;
-    let e = Model::build(&c, Path::new(".")).unwrap_err().to_string();
+    let e = Vehicle::build(&c, Path::new(".")).unwrap_err().to_string();
     assert!(e.contains("surface[0].inverted"), "{e}");
 }
 
@@ -483,7 +525,7 @@ fn pillar_support_holds_the_wing_at_the_node_nearest_pillar_y() {
     let mut case = f1_case();
     case.surface[0].structure.as_mut().unwrap().pillar_y_m = 0.1;
     let model = build(&case);
-    let beam = &model.structures[0].beam;
+    let beam = &model.vehicle.structures[0].beam;
     let flexaero_struct::Support::SymmetricPillar { root, pillar } = beam.support else {
         panic!("expected a pillar support, got {:?}", beam.support);
     };
@@ -545,13 +587,7 @@ fn pillar_position_is_checked_with_key_value_and_range() {
 }
 
 fn skin(case: &mut Case) -> &mut flexaero::case::SkinLaminate {
-    case.surface[0]
-        .structure
-        .as_mut()
-        .unwrap()
-        .skin
-        .as_mut()
-        .unwrap()
+    &mut composite_box(case).skin
 }
 
 /// The F1 case with the skin given as the stacking `angles_deg`.
@@ -664,14 +700,8 @@ fn stacking_keys_are_checked_with_key_value_and_range() {
         "lamination_parameters = [0.0, 0.0, 1.0, 0.0]",
         "stacking_deg = [0.0, 90.0]",
     );
-    let c = Case::from_toml(&text, "f1-stacking.toml").unwrap();
-    let s = c.surface[0]
-        .structure
-        .as_ref()
-        .unwrap()
-        .skin
-        .as_ref()
-        .unwrap();
+    let mut c = Case::from_toml(&text, "f1-stacking.toml").unwrap();
+    let s = skin(&mut c);
     assert_eq!(s.stacking_deg.as_deref(), Some(&[0.0, 90.0][..]));
     assert_eq!(s.in_plane_parameters(), lamination_parameters(&[0.0, 90.0]));
 }

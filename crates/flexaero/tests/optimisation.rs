@@ -5,11 +5,52 @@
 
 use std::path::Path;
 
+use flexaero::FlexaeroError;
 use flexaero::case::Case;
-use flexaero::model::Model;
-use flexaero::optimisation::problem::AerostructuralProblem;
-use flexaero::optimisation::{FunctionKind, run_and_write_optimisation};
+use flexaero::studies::optimisation::{
+    AerostructuralProblem, FunctionKind, OptimisationOutput, OptimisationStudy,
+};
+use flexaero::studies::static_study::analyse_case;
+use flexaero::study::RunOptions;
+use flexaero::study::registry::parse_settings;
 use flexaero_opt::{Problem, read_history};
+
+/// The optimisation problem of a case.
+fn problem_of(case: &Case) -> Result<AerostructuralProblem, FlexaeroError> {
+    let settings = parse_settings::<OptimisationStudy>(case)?;
+    AerostructuralProblem::new(case, &settings, Path::new("."))
+}
+
+/// Runs and writes the optimisation of `case` under `root`; its output and results folder.
+fn run_and_write(
+    case: &Case,
+    root: &Path,
+    restart: bool,
+) -> (flexaero::study::StudyRun, std::path::PathBuf) {
+    let run = flexaero::registry()
+        .run(
+            case,
+            Path::new("."),
+            &RunOptions {
+                out_root: root,
+                restart,
+                progress: &|_| {},
+            },
+        )
+        .unwrap();
+    let dir = run.dir.clone();
+    (run, dir)
+}
+
+fn outcome(
+    run: &flexaero::study::StudyRun,
+) -> &flexaero::studies::optimisation::OptimisationOutcome {
+    &run.output
+        .as_any()
+        .downcast_ref::<OptimisationOutput>()
+        .unwrap()
+        .outcome
+}
 
 /// A coarse (7 × 3 nodes) sailplane-like wing with every kind of design variable.
 const CASE: &str = r#"
@@ -48,71 +89,71 @@ kind = "tube"
 spar_chord_fraction = 0.35
 wall_thickness_m = [0.004, 0.003, 0.002]
 
-[optimisation]
+[study]
+kind = "optimisation"
 objective = "sink_speed_m_s"
 fixed_weight_N = 2500.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "alpha_deg"
 lower = -10.0
 upper = 10.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "speed_m_s"
 lower = 10.0
 upper = 60.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "taper"
 lower = 0.3
 upper = 1.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "span_m"
 lower = 10.0
 upper = 20.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "sweep_deg"
 lower = -10.0
 upper = 10.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "dihedral_deg"
 lower = -10.0
 upper = 10.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "twist_deg"
 lower = -10.0
 upper = 15.0
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "chord_scale"
 lower = 0.5
 upper = 1.5
 
-[[optimisation.design_variable]]
+[[study.design_variable]]
 name = "wall_thickness_m"
 lower = 0.001
 upper = 0.05
 
-[[optimisation.constraint]]
+[[study.constraint]]
 name = "lift_over_weight"
 equals = 1.0
 
-[[optimisation.constraint]]
+[[study.constraint]]
 name = "failure"
 upper = 0.0
 
-[[optimisation.constraint]]
+[[study.constraint]]
 name = "thickness_minus_radius_m"
 upper = 0.0
 "#;
 
 fn problem() -> AerostructuralProblem {
-    let case = Case::from_toml(CASE, "opt-fd.toml").unwrap();
-    AerostructuralProblem::new(&case, Path::new(".")).unwrap()
+    problem_of(&Case::from_toml(CASE, "opt-fd.toml").unwrap()).unwrap()
 }
 
 /// Every scalar function and every t − r margin against central differences, for every
@@ -186,8 +227,7 @@ fn functions_equal_the_static_analysis() {
     let p = problem();
     let f = p.functions(&p.baseline(), false).unwrap();
     let case = Case::from_toml(CASE, "opt-fd.toml").unwrap();
-    let model = Model::build(&case, Path::new(".")).unwrap();
-    let s = flexaero::run_static(&model).unwrap().summary;
+    let s = analyse_case(&case, Path::new(".")).unwrap().result.summary;
     let pairs = [
         (FunctionKind::Cl, s.cl),
         (FunctionKind::Cd, s.cd),
@@ -220,7 +260,7 @@ fn optimisation_runs_records_and_restarts() {
         ("chord_scale", "0.5", "1.5"),
     ] {
         let block = format!(
-            "[[optimisation.design_variable]]\nname = \"{name}\"\nlower = {lower}\nupper = {upper}\n\n"
+            "[[study.design_variable]]\nname = \"{name}\"\nlower = {lower}\nupper = {upper}\n\n"
         );
         assert!(text.contains(&block), "{name}");
         text = text.replace(&block, "");
@@ -228,35 +268,30 @@ fn optimisation_runs_records_and_restarts() {
     let case = Case::from_toml(&text, "opt-run.toml").unwrap();
     let root = std::env::temp_dir().join(format!("flexaero-opt-run-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&root);
-    let (run, dir) = run_and_write_optimisation(&case, Path::new("."), &root, false).unwrap();
-    assert!(run.outcome.converged, "{}", run.outcome.status);
+    let (first, dir) = run_and_write(&case, &root, false);
+    let run = outcome(&first);
+    assert!(run.converged, "{}", run.status);
     let h = read_history(dir.join("history.sqlite")).unwrap();
-    assert_eq!(h.entries.len(), run.outcome.evaluations);
+    assert_eq!(h.entries.len(), run.evaluations);
     for f in ["optimisation.json", "optimisation.md", "optimum.toml"] {
         assert!(dir.join(f).is_file(), "{f}");
     }
     assert!(dir.join("optimum").join("summary.json").is_file());
     // The optimum is feasible and sinks slower than the baseline.
-    assert!(run.outcome.max_violation <= 1e-6);
+    assert!(run.max_violation <= 1e-6);
     let sink = run
-        .outcome
         .comparison
         .iter()
         .find(|r| r.quantity.starts_with("sink speed"))
         .unwrap();
     assert!(sink.optimum < sink.baseline, "{sink:?}");
-    let (again, _) = run_and_write_optimisation(&case, Path::new("."), &root, true).unwrap();
-    assert!(again.outcome.restarted);
+    let (second, _) = run_and_write(&case, &root, true);
+    let again = outcome(&second);
+    assert!(again.restarted);
     let h2 = read_history(dir.join("history.sqlite")).unwrap();
-    assert_eq!(
-        h2.entries.len(),
-        h.entries.len() + again.outcome.evaluations
-    );
+    assert_eq!(h2.entries.len(), h.entries.len() + again.evaluations);
     // Resumed at the converged design: it stops quickly at the same objective.
-    assert!(
-        (again.outcome.objective - run.outcome.objective).abs()
-            <= 1e-6 * run.outcome.objective.abs()
-    );
+    assert!((again.objective - run.objective).abs() <= 1e-6 * run.objective.abs());
     let _ = std::fs::remove_dir_all(&root);
 }
 
@@ -269,19 +304,15 @@ fn bad_bounds_and_variables_are_errors_that_name_the_key() {
         "name = \"wall_thickness_m\"\nlower = 0.0",
     );
     let case = Case::from_toml(&text, "bad.toml").unwrap();
-    let e = AerostructuralProblem::new(&case, Path::new("."))
-        .unwrap_err()
-        .to_string();
+    let e = problem_of(&case).unwrap_err().to_string();
     assert!(
-        e.contains("optimisation.design_variable[8].lower") && e.contains("wall_thickness_m"),
+        e.contains("study.design_variable[8].lower") && e.contains("wall_thickness_m"),
         "{e}"
     );
     // At α = −8° the wing pushes down: C_L < 0 and the sink speed √(2W/ρS)·C_D/C_L^1.5 is
     // undefined — an error naming the objective, not a NaN handed to the driver.
     let text = CASE.replace("alpha_deg = 3.0", "alpha_deg = -8.0");
     let case = Case::from_toml(&text, "bad.toml").unwrap();
-    let e = AerostructuralProblem::new(&case, Path::new("."))
-        .unwrap_err()
-        .to_string();
+    let e = problem_of(&case).unwrap_err().to_string();
     assert!(e.contains("sink_speed_m_s") && e.contains("NaN"), "{e}");
 }

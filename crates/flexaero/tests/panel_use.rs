@@ -2,10 +2,13 @@
 //! sphere and Gertler-hull cases, the coupled panel wing against the vortex lattice on the same
 //! planform, the results files, and the validation of the `[aero.panel]` keys.
 
+mod common;
+
 use std::path::Path;
 
-use flexaero::study::CoupledSolution;
-use flexaero::{Case, FlexaeroError, Model, run_static};
+use common::{Model, run_static};
+use flexaero::analysis::CoupledSolution;
+use flexaero::{Case, FlexaeroError, Vehicle};
 
 fn repo_root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -20,7 +23,7 @@ fn shipped(name: &str) -> Case {
 }
 
 fn build(case: &Case) -> Model {
-    Model::build(case, &repo_root().join("cases")).unwrap()
+    common::build(case, &repo_root().join("cases"))
 }
 
 #[test]
@@ -144,16 +147,11 @@ fn every_coupling_method_reaches_the_same_panel_wing_equilibrium() {
 #[test]
 fn panel_results_folder_has_surface_cp_with_cell_arrays() {
     let case = shipped("sphere.toml");
-    let model = build(&case);
-    let r = run_static(&model).unwrap();
-    let files = flexaero::writers::static_result_files(&model, &r).unwrap();
-    let names: Vec<&str> = files.iter().map(|(n, _)| *n).collect();
+    let output = common::analyse(&case, &repo_root().join("cases"));
+    let files = common::static_files(&case, &output);
+    let names: Vec<&str> = files.iter().map(|f| f.name.as_str()).collect();
     assert!(names.contains(&"surface_cp.vtu") && !names.contains(&"aero.vtu"));
-    let vtu = &files
-        .iter()
-        .find(|(n, _)| *n == "surface_cp.vtu")
-        .unwrap()
-        .1;
+    let vtu = common::file_text(&files, "surface_cp.vtu");
     for array in ["\"Cp\"", "\"mu\"", "\"sigma\"", "\"normal\"", "\"area\""] {
         assert!(vtu.contains(array), "{array} missing");
     }
@@ -164,7 +162,7 @@ fn panel_results_folder_has_surface_cp_with_cell_arrays() {
     let n_tri = types.split_whitespace().filter(|t| *t == "5").count();
     assert_eq!(n_tri, 80);
     // The summary keys of the vortex lattice, plus the pressure drag reported separately.
-    let summary = &files[0].1;
+    let summary = common::file_text(&files, "summary.json");
     for key in [
         "\"CL\"",
         "\"CDi\"",
@@ -175,7 +173,7 @@ fn panel_results_folder_has_surface_cp_with_cell_arrays() {
         assert!(summary.contains(key), "{key} missing");
     }
     // The report renders from the same folder (plots inline as SVG).
-    let html = &files.iter().find(|(n, _)| *n == "report.html").unwrap().1;
+    let html = common::file_text(&files, "report.html");
     assert!(html.contains("<svg") || html.contains("<img"));
 }
 
@@ -197,7 +195,7 @@ fn an_unknown_or_out_of_range_panel_key_gives_one_clear_error() {
         "viscous = false\n[aero.panel]\nfar_field_diameters = 1.0",
     );
     let case = Case::from_toml(&bad, "sphere.toml").unwrap();
-    let err = Model::build(&case, Path::new(".")).unwrap_err();
+    let err = Vehicle::build(&case, Path::new(".")).unwrap_err();
     assert_eq!(
         err.to_string(),
         "aero.panel.far_field_diameters = 1 is out of range: valid [2, 100] panel diameters"
@@ -209,12 +207,9 @@ fn an_unknown_or_out_of_range_panel_key_gives_one_clear_error() {
         .unwrap_err();
     assert!(err.to_string().starts_with("surface:"), "{err}");
     let missing = base.replace("radius_m = 1.0\n", "");
-    let err = Case::from_toml(&missing, "x")
-        .unwrap()
-        .validate()
-        .unwrap_err();
-    assert_eq!(
-        err.to_string(),
-        "body[0].radius_m: is required for kind = \"sphere\""
+    let err = Case::from_toml(&missing, "x").unwrap_err().to_string();
+    assert!(
+        err.contains("radius_m is required for kind = \"sphere\"") && err.contains("line"),
+        "{err}"
     );
 }

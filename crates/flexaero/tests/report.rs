@@ -2,24 +2,30 @@
 //! computed lift, the report is rebuilt byte for byte from the folder alone, and it is
 //! self-contained.
 
-use std::path::PathBuf;
+mod common;
 
-use flexaero::report::static_study::{EllipticReference, StaticRecord, quarter_chord_line};
-use flexaero::{Case, Model};
+use std::path::{Path, PathBuf};
+
+use flexaero::Case;
+use flexaero::studies::static_study::report::quarter_chord_line;
+use flexaero::studies::static_study::{StaticOutput, StaticRecord};
+use flexaero::study::DiskFolder;
+use flexaero_aero::lifting_line::EllipticLoading as EllipticReference;
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("flexaero-report-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch(&format!("report-{name}"))
 }
 
-fn default_results(name: &str) -> (PathBuf, Model, flexaero::StaticResult) {
-    let model = Model::build(&Case::default_case(), std::path::Path::new(".")).unwrap();
-    let result = flexaero::run_static(&model).unwrap();
+fn default_results(name: &str) -> (PathBuf, StaticOutput) {
+    let case = Case::default_case();
+    let output = common::analyse(&case, Path::new("."));
     let dir = scratch(name).join("sailplane");
-    flexaero::writers::write_static_results(&dir, &model, &result).unwrap();
-    (dir, model, result)
+    common::write_static(&dir, &case, &output);
+    (dir, output)
+}
+
+fn read(dir: &Path) -> StaticRecord {
+    StaticRecord::read(&DiskFolder::new(dir)).unwrap()
 }
 
 #[test]
@@ -40,8 +46,9 @@ fn elliptic_reference_integrates_to_the_lift_of_the_strips() {
         assert!((ell.total_lift() / 1234.5 - 1.0).abs() < 1e-14);
     }
 
-    let (dir, _, result) = default_results("elliptic");
-    let record = StaticRecord::read(&dir).unwrap();
+    let (dir, output) = default_results("elliptic");
+    let result = &output.result;
+    let record = read(&dir);
     let (half_lift, ell) = record.elliptic_reference(0).unwrap();
     // The reference of the report carries the strips' lift Σ l'_j w_j exactly (1e-12: rounding).
     assert!((ell.total_lift() / half_lift - 1.0).abs() < 1e-12);
@@ -64,20 +71,20 @@ fn elliptic_reference_integrates_to_the_lift_of_the_strips() {
 
 #[test]
 fn report_is_recreated_byte_for_byte_from_the_results_folder() {
-    let (dir, _, _) = default_results("recreate");
+    let (dir, _) = default_results("recreate");
     let written = std::fs::read_to_string(dir.join("report.html")).unwrap();
     std::fs::remove_file(dir.join("report.html")).unwrap();
     // Only summary.json, spanwise.csv and geometry.json are read.
     for f in ["aero.vtu", "structure.vtu"] {
         std::fs::remove_file(dir.join(f)).unwrap();
     }
-    let path = flexaero::report::write_report(&dir).unwrap();
+    let path = flexaero::registry().report(&dir).unwrap();
     assert_eq!(std::fs::read_to_string(path).unwrap(), written);
 }
 
 #[test]
 fn report_is_self_contained_with_every_plot() {
-    let (dir, _, _) = default_results("contained");
+    let (dir, _) = default_results("contained");
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     assert!(html.starts_with("<!DOCTYPE html>"));
     // No scripts, links, images, fonts or style sheets from anywhere.
@@ -117,13 +124,14 @@ fn report_is_self_contained_with_every_plot() {
 
 #[test]
 fn geometry_record_round_trips_the_meshes_and_beams_exactly() {
-    let (dir, model, result) = default_results("geometry");
-    let record = StaticRecord::read(&dir).unwrap();
+    let (dir, output) = default_results("geometry");
+    let (vehicle, result) = (&output.vehicle, &output.result);
+    let record = read(&dir);
     let g = &record.geometry;
     assert_eq!(g.surfaces.len(), 1);
     assert_eq!(g.beams.len(), 1);
     // serde_json writes shortest round-trip floats: equality is exact.
-    for (v, r) in model.coupled.meshes[0]
+    for (v, r) in vehicle.lattice.meshes[0]
         .vertices
         .iter()
         .zip(&g.surfaces[0].undeformed)
@@ -147,11 +155,14 @@ fn geometry_record_round_trips_the_meshes_and_beams_exactly() {
 
 #[test]
 fn a_missing_results_file_is_an_error_naming_it() {
-    let dir = scratch("missing");
-    let err = flexaero::report::write_report(&dir)
-        .unwrap_err()
-        .to_string();
+    let (dir, _) = default_results("missing");
+    std::fs::remove_file(dir.join("summary.json")).unwrap();
+    let err = flexaero::registry().report(&dir).unwrap_err().to_string();
     assert!(err.contains("summary.json"), "{err}");
+    // A folder that no study wrote says so.
+    let empty = scratch("empty");
+    let err = flexaero::registry().report(&empty).unwrap_err().to_string();
+    assert!(err.contains("study.json"), "{err}");
 }
 
 /// A panel-method run adds `surface_cp.csv` and a surface-pressure plot; the report is rebuilt
@@ -161,16 +172,17 @@ fn a_missing_results_file_is_an_error_naming_it() {
 fn a_panel_run_reports_its_surface_pressures() {
     let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../cases");
     let case = Case::from_file(&root.join("sphere.toml")).unwrap();
-    let model = Model::build(&case, &root).unwrap();
-    let result = flexaero::run_static(&model).unwrap();
+    let output = common::analyse(&case, &root);
+    let result = &output.result;
     let dir = scratch("panel").join("sphere");
-    flexaero::writers::write_static_results(&dir, &model, &result).unwrap();
+    common::write_static(&dir, &case, &output);
     let written = std::fs::read_to_string(dir.join("report.html")).unwrap();
-    let rebuilt = flexaero::report::render_results_folder(&dir).unwrap();
+    std::fs::remove_file(dir.join("report.html")).unwrap();
+    let rebuilt = std::fs::read_to_string(flexaero::registry().report(&dir).unwrap()).unwrap();
     assert_eq!(written, rebuilt);
     assert!(written.contains("Surface pressure"));
     assert!(!written.contains("Spanwise lift"), "a sphere has no strips");
-    let record = StaticRecord::read(&dir).unwrap();
+    let record = read(&dir);
     let n_panels = result.solution.panel().unwrap().aero.surfaces[0].cp.len();
     assert_eq!(record.surface_cp.len(), n_panels);
     let cp_max = record

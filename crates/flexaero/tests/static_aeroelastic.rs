@@ -2,17 +2,27 @@
 //! analytic mass, consistency of the two coupled solvers, symmetry, and divergence detection
 //! against an independent eigenvalue analysis of the coupled loop.
 
+mod common;
+
 use std::path::Path;
 
+use common::{Model, run_static};
+use flexaero::Case;
 use flexaero::case::CouplingMethodKind;
-use flexaero::{Case, Model, run_static};
 use flexaero_aero::{VlmSettings, VortexLatticeSolver};
 use flexaero_couple::transfer::Transfer;
 use flexaero_couple::{CouplingStatus, DivergenceReason};
 use flexaero_struct::{LinearBeamSolver, NodalDisplacements};
 
 fn build(case: &Case) -> Model {
-    Model::build(case, Path::new(".")).unwrap()
+    common::build(case, Path::new("."))
+}
+
+fn tube_of(st: &mut flexaero::case::Structure) -> &mut flexaero::case::TubeSpar {
+    match &mut st.spar {
+        flexaero::case::Spar::Tube(t) => t,
+        flexaero::case::Spar::CompositeBox(_) => panic!("a tube"),
+    }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -26,7 +36,7 @@ fn sailplane_baseline_converges_and_its_mass_is_the_analytic_tube_mass() {
     let s = &r.summary;
     assert!(s.converged, "{}", s.status);
     // Tube of outer radius (t/c)·c/2 = 0.18·0.7/2 = 0.063 m, wall 4.4 mm, two halves of 7.5 m.
-    let tc = model.surfaces[0].sections[0].thickness_to_chord;
+    let tc = model.vehicle.surfaces[0].sections[0].thickness_to_chord;
     let ro = 0.5 * tc * 0.7;
     let ri = ro - 0.0044;
     let mass = 2810.0 * std::f64::consts::PI * (ro * ro - ri * ri) * 15.0;
@@ -124,10 +134,11 @@ fn soft_wing() -> Case {
     s.n_chord_nodes = 3;
     let st = s.structure.as_mut().unwrap();
     st.include_weight = false;
-    st.wall_thickness_m = vec![0.001];
+    let tube = tube_of(st);
+    tube.wall_thickness_m = vec![0.001];
     // Twenty times the bending stiffness of aluminium keeps the bending small, so the loop
     // stays close to linear up to divergence, which is torsional.
-    st.material.youngs_modulus_pa *= 20.0;
+    tube.material.youngs_modulus_pa *= 20.0;
     case.flight.speed_m_s = 60.0;
     case.flight.alpha_deg = 1.0;
     case.aero.viscous = false;
@@ -137,7 +148,7 @@ fn soft_wing() -> Case {
 /// The dominant real eigenvalue of the linearised loop ∂G/∂u at u = 0, by finite differences
 /// of one pass (deform → VLM → loads → beam), independent of the coupled solvers.
 fn dominant_loop_eigenvalue(model: &Model) -> f64 {
-    let f = &model.coupled.flexible[0];
+    let f = &model.vehicle.lattice.flexible[0];
     let beam = LinearBeamSolver::new(&f.beam).unwrap();
     let mut vlm = VortexLatticeSolver::new(VlmSettings::default());
     let n = 6 * f.beam.nodes.len();
@@ -177,7 +188,7 @@ fn divergence_is_detected_above_the_divergence_pressure_and_not_below() {
     // ∂G/∂u scales with the compliance: scaling E and G by λ/λ_target sets λ_target.
     let scaled = |target: f64| {
         let mut c = case.clone();
-        let m = &mut c.surface[0].structure.as_mut().unwrap().material;
+        let m = &mut tube_of(c.surface[0].structure.as_mut().unwrap()).material;
         m.youngs_modulus_pa *= lambda / target;
         m.shear_modulus_pa *= lambda / target;
         c

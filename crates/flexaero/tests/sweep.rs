@@ -1,10 +1,46 @@
 //! Sweeps: the grid, the dotted-key setter and its errors, and that every sweep row is the
 //! individual analysis of that point.
 
-use std::path::{Path, PathBuf};
+mod common;
 
-use flexaero::sweep::{SweepAxis, run_sweep, set_case_value, sweep_points, write_sweep_results};
-use flexaero::{Case, Model, run_static};
+use std::path::Path;
+
+use flexaero::Case;
+use flexaero::case::StudyTable;
+use flexaero::studies::sweep::{SweepAxis, set_case_value};
+use flexaero::study::{Progress, RunOptions, StudyRun};
+
+/// `case` as a sweep of its own study over `sets`.
+fn sweep_of(case: &Case, sets: &[&str]) -> Case {
+    let mut settings = toml::Table::new();
+    settings.insert(
+        "set".into(),
+        toml::Value::Array(
+            sets.iter()
+                .map(|s| toml::Value::String(s.to_string()))
+                .collect(),
+        ),
+    );
+    settings.insert("point".into(), toml::Value::Table(case.study.to_table()));
+    case.with_study(StudyTable::new("sweep", settings))
+}
+
+/// Runs and writes a sweep under `root`, counting the progress calls.
+fn run_sweep(
+    case: &Case,
+    root: &Path,
+    progress: &(dyn Fn(Progress) + Sync),
+) -> Result<StudyRun, flexaero::FlexaeroError> {
+    flexaero::registry().run(
+        case,
+        Path::new("."),
+        &RunOptions {
+            out_root: root,
+            restart: false,
+            progress,
+        },
+    )
+}
 
 #[test]
 fn a_range_is_inclusive_and_computed_without_accumulation() {
@@ -68,6 +104,8 @@ fn both_index_spellings_set_the_same_value_and_validate() {
         "{e}"
     );
     let e = set_case_value(&case, "surface[0].span_m", &toml::Value::Float(-1.0))
+        .unwrap()
+        .validate()
         .unwrap_err()
         .to_string();
     assert!(
@@ -79,22 +117,25 @@ fn both_index_spellings_set_the_same_value_and_validate() {
 #[test]
 fn every_sweep_row_is_the_individual_analysis_of_its_point() {
     let case = Case::default_case();
-    let axes = [
-        SweepAxis::parse("flight.speed_m_s=20:30:10").unwrap(),
-        SweepAxis::parse("flight.alpha_deg=2,4").unwrap(),
-    ];
-    let points = sweep_points(&case, Path::new("."), &axes).unwrap();
-    assert_eq!(points.len(), 4);
+    let sweep = sweep_of(
+        &case,
+        &["flight.speed_m_s=20:30:10", "flight.alpha_deg=2,4"],
+    );
     let calls = std::sync::atomic::AtomicUsize::new(0);
-    let outcome = run_sweep(&points, &axes, &|_| {
+    let root = common::scratch("sweep");
+    let run = run_sweep(&sweep, &root, &|p| {
+        assert_eq!(p.total, 4);
         calls.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
     })
     .unwrap();
     assert_eq!(calls.into_inner(), 4);
-    let dir: PathBuf = std::env::temp_dir()
-        .join(format!("flexaero-sweep-{}", std::process::id()))
-        .join("sailplane-sweep");
-    write_sweep_results(&dir, &outcome).unwrap();
+    assert!(run.output.outcome().is_done());
+    let dir = run.dir.clone();
+    assert!(
+        dir.ends_with("results/sailplane-sweep"),
+        "{}",
+        dir.display()
+    );
 
     let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
     let mut lines = csv.lines();
@@ -113,7 +154,7 @@ fn every_sweep_row_is_the_individual_analysis_of_its_point() {
         let mut c = case.clone();
         c.flight.speed_m_s = *speed;
         c.flight.alpha_deg = *alpha;
-        let single = run_static(&Model::build(&c, Path::new(".")).unwrap()).unwrap();
+        let single = common::analyse(&c, Path::new(".")).result;
         let row = &rows[k];
         let num = |name: &str| row[col(name)].parse::<f64>().unwrap();
         assert_eq!(num("flight.speed_m_s"), *speed);
@@ -151,19 +192,95 @@ fn every_sweep_row_is_the_individual_analysis_of_its_point() {
     // Five swept quantities plotted against the first key.
     assert_eq!(html.matches("<svg").count(), 5);
     assert!(html.contains("CL against flight.speed_m_s"));
-    // The sweep report is re-created from sweep.csv alone.
-    let again = flexaero::report::render_results_folder(&dir).unwrap();
+    // The sweep report is re-created from sweep.json and sweep.csv alone.
+    std::fs::remove_file(dir.join("report.html")).unwrap();
+    let again = std::fs::read_to_string(flexaero::registry().report(&dir).unwrap()).unwrap();
     assert_eq!(again, html);
 }
 
 #[test]
 fn a_bad_value_at_any_point_fails_before_anything_runs() {
-    let axes = [SweepAxis::parse("flight.speed_m_s=25,300").unwrap()];
-    let e = sweep_points(&Case::default_case(), Path::new("."), &axes)
-        .unwrap_err()
-        .to_string();
+    let sweep = sweep_of(&Case::default_case(), &["flight.speed_m_s=25,300"]);
+    let root = common::scratch("sweep-bad");
+    let ran = std::sync::atomic::AtomicUsize::new(0);
+    let e = run_sweep(&sweep, &root, &|_| {
+        ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    })
+    .err()
+    .unwrap();
+    // The error keeps its source: the point, then the case key of the bad value.
+    let flexaero::FlexaeroError::SweepPoint { index, source, .. } = &e else {
+        panic!("{e}")
+    };
+    assert_eq!(*index, 1);
     assert!(
-        e.starts_with("flight.speed_m_s = 300 is out of range"),
+        source
+            .to_string()
+            .starts_with("flight.speed_m_s = 300 is out of range"),
         "{e}"
     );
+    assert!(
+        e.to_string()
+            .starts_with("sweep point 1 (flight.speed_m_s = 300): "),
+        "{e}"
+    );
+    assert_eq!(ran.into_inner(), 0, "nothing ran");
+    assert!(!root.join("results").exists());
+}
+
+/// A sweep of any study: a sweep of polars has the polar's scalars as columns, one row per
+/// point, and each row equals the polar run alone.
+#[test]
+fn a_sweep_runs_any_registered_study_at_its_points() {
+    let mut case = Case::default_case();
+    case.surface[0].n_span_nodes = 9;
+    case.surface[0].n_chord_nodes = 3;
+    let mut settings = toml::Table::new();
+    settings.insert(
+        "alpha_deg".into(),
+        toml::Value::Array(vec![toml::Value::Float(0.0), toml::Value::Float(4.0)]),
+    );
+    let polar = case.with_study(StudyTable::new("polar", settings));
+    let sweep = sweep_of(&polar, &["flight.speed_m_s=20,30"]);
+    let root = common::scratch("sweep-polar");
+    let run = run_sweep(&sweep, &root, &|_| {}).unwrap();
+    let csv = std::fs::read_to_string(run.dir.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    assert!(
+        header.contains(&"CL_alpha_per_rad") && header.contains(&"rigid.CL_alpha_per_rad"),
+        "{header:?}"
+    );
+    let col = header
+        .iter()
+        .position(|h| *h == "CL_alpha_per_rad")
+        .unwrap();
+    for (k, speed) in [20.0, 30.0].iter().enumerate() {
+        let mut c = polar.clone();
+        c.flight.speed_m_s = *speed;
+        let alone = flexaero::registry()
+            .run(
+                &c,
+                Path::new("."),
+                &RunOptions {
+                    out_root: &common::scratch(&format!("polar-alone-{k}")),
+                    restart: false,
+                    progress: &|_| {},
+                },
+            )
+            .unwrap();
+        let expected = alone
+            .output
+            .scalars()
+            .into_iter()
+            .find(|s| s.name == "CL_alpha_per_rad")
+            .unwrap()
+            .value
+            .as_f64();
+        let row: Vec<&str> = csv.lines().nth(k + 1).unwrap().split(',').collect();
+        let got: f64 = row[col].parse().unwrap();
+        assert!(
+            (got - expected).abs() <= 1e-12 * expected.abs(),
+            "{got} vs {expected}"
+        );
+    }
 }

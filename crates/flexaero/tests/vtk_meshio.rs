@@ -1,12 +1,18 @@
 //! aero.vtu, structure.vtu and sweep.pvd read back by an independent reader, meshio (PyPI),
-//! which the test installs with pip. Values must come back exactly: the writer prints floats in
-//! shortest round-trip form and meshio parses them with numpy.
+//! which the test installs with pip when it is missing. Values must come back exactly: the
+//! writer prints floats in shortest round-trip form and meshio parses them with numpy. A
+//! machine without Python or pip fails these tests (`.ci/run` installs them): they never pass
+//! by skipping.
+
+mod common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-use flexaero::vtk::quad_normal_area;
-use flexaero::{Case, Model};
+use flexaero::Case;
+use flexaero::case::StudyTable;
+use flexaero::study::RunOptions;
+use flexaero_aero::vlm::forces::quad_normal_area;
 
 fn python() -> Option<&'static str> {
     ["python3", "python"].into_iter().find(|p| {
@@ -17,10 +23,13 @@ fn python() -> Option<&'static str> {
     })
 }
 
-/// Python with meshio importable, installing it with pip if needed. None only when pip itself
-/// is missing (CI has pip).
-fn meshio_python() -> Option<&'static str> {
-    let py = python()?;
+/// Python with meshio importable, installing it with pip if needed; a machine without Python
+/// or pip fails the test with a message saying what to install.
+fn meshio_python() -> &'static str {
+    let py = python().expect(
+        "python3 is missing: these tests read the ParaView files back with meshio (Debian: \
+         apt-get install python3 python3-pip; .ci/run installs them)",
+    );
     let has = |py: &str| {
         Command::new(py)
             .args(["-c", "import meshio"])
@@ -28,12 +37,14 @@ fn meshio_python() -> Option<&'static str> {
             .is_ok_and(|o| o.status.success())
     };
     if has(py) {
-        return Some(py);
+        return py;
     }
     let pip = Command::new(py).args(["-m", "pip", "--version"]).output();
-    if !pip.is_ok_and(|o| o.status.success()) {
-        return None;
-    }
+    assert!(
+        pip.is_ok_and(|o| o.status.success()),
+        "pip is missing, so meshio cannot be installed (Debian: apt-get install python3-pip; \
+         .ci/run installs it, or run `python3 -m pip install meshio`)"
+    );
     let install = Command::new(py)
         .args(["-m", "pip", "install", "--quiet", "meshio"])
         .output()
@@ -44,7 +55,7 @@ fn meshio_python() -> Option<&'static str> {
         String::from_utf8_lossy(&install.stderr)
     );
     assert!(has(py), "meshio still not importable after pip install");
-    Some(py)
+    py
 }
 
 const READER: &str = r#"
@@ -79,26 +90,21 @@ fn vec3(v: &serde_json::Value) -> [f64; 3] {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("flexaero-vtk-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
+    common::scratch(&format!("vtk-{name}"))
 }
 
 #[test]
 fn meshio_reads_back_the_aero_and_structure_grids_exactly() {
-    let Some(py) = meshio_python() else {
-        eprintln!("SKIPPED: pip is missing, so meshio cannot be installed");
-        return;
-    };
-    let model = Model::build(&Case::default_case(), Path::new(".")).unwrap();
-    let result = flexaero::run_static(&model).unwrap();
+    let py = meshio_python();
+    let case = Case::default_case();
+    let output = common::analyse(&case, Path::new("."));
+    let (vehicle, result) = (&output.vehicle, &output.result);
     let dir = scratch("static").join("sailplane");
-    flexaero::writers::write_static_results(&dir, &model, &result).unwrap();
+    common::write_static(&dir, &case, &output);
 
     // Aero: quads of the deformed mesh.
     let aero = read_with_meshio(py, &dir.join("aero.vtu"));
-    let base = &model.coupled.meshes[0];
+    let base = &vehicle.lattice.meshes[0];
     let mesh = &result.solution.vlm().unwrap().meshes[0];
     let points = aero["points"].as_array().unwrap();
     assert_eq!(points.len(), mesh.vertices.len());
@@ -116,7 +122,7 @@ fn meshio_reads_back_the_aero_and_structure_grids_exactly() {
     let gamma = aero["cell_data"]["Gamma"][0].as_array().unwrap();
     let dcp = aero["cell_data"]["DeltaCp"][0].as_array().unwrap();
     let sol = &result.solution.vlm().unwrap().aero.surfaces[0];
-    let q = model.flight.dynamic_pressure;
+    let q = output.flight.dynamic_pressure;
     let mut lift_from_dcp = 0.0;
     for (p, quad) in quads.iter().enumerate() {
         let ids: Vec<usize> = quad
@@ -149,7 +155,7 @@ fn meshio_reads_back_the_aero_and_structure_grids_exactly() {
 
     // Structure: lines of the deformed beam.
     let st = read_with_meshio(py, &dir.join("structure.vtu"));
-    let beam = &model.structures[0].beam;
+    let beam = &vehicle.structures[0].beam;
     let u = &result.solution.displacements()[0];
     let points = st["points"].as_array().unwrap();
     let t = st["point_data"]["displacement"].as_array().unwrap();
@@ -178,16 +184,27 @@ fn meshio_reads_back_the_aero_and_structure_grids_exactly() {
 
 #[test]
 fn the_sweep_series_lists_readable_files_for_every_point() {
-    let Some(py) = meshio_python() else {
-        eprintln!("SKIPPED: pip is missing, so meshio cannot be installed");
-        return;
-    };
-    let axes = [flexaero::sweep::SweepAxis::parse("flight.alpha_deg=2,4").unwrap()];
-    let points =
-        flexaero::sweep::sweep_points(&Case::default_case(), Path::new("."), &axes).unwrap();
-    let outcome = flexaero::sweep::run_sweep(&points, &axes, &|_| {}).unwrap();
-    let dir = scratch("pvd").join("sailplane-sweep");
-    flexaero::sweep::write_sweep_results(&dir, &outcome).unwrap();
+    let py = meshio_python();
+    let case = Case::default_case();
+    let mut settings = toml::Table::new();
+    settings.insert(
+        "set".into(),
+        toml::Value::Array(vec![toml::Value::String("flight.alpha_deg=2,4".into())]),
+    );
+    let sweep = case.with_study(StudyTable::new("sweep", settings));
+    let root = scratch("pvd");
+    let run = flexaero::registry()
+        .run(
+            &sweep,
+            Path::new("."),
+            &RunOptions {
+                out_root: &root,
+                restart: false,
+                progress: &|_| {},
+            },
+        )
+        .unwrap();
+    let dir = run.dir.clone();
     let pvd = std::fs::read_to_string(dir.join("sweep.pvd")).unwrap();
     let files: Vec<&str> = pvd
         .split("file=\"")
@@ -203,12 +220,19 @@ fn the_sweep_series_lists_readable_files_for_every_point() {
             "structure-001.vtu"
         ]
     );
-    for (k, p) in points.iter().enumerate() {
+    let csv = std::fs::read_to_string(dir.join("sweep.csv")).unwrap();
+    let header: Vec<&str> = csv.lines().next().unwrap().split(',').collect();
+    let col = header
+        .iter()
+        .position(|h| *h == "tip_deflection_m")
+        .unwrap();
+    for k in 0..2 {
         let st = read_with_meshio(py, &dir.join(files[2 * k + 1]));
         let t = st["point_data"]["displacement"].as_array().unwrap();
-        // The tip deflection of each point's structure file is that point's summary value.
+        // The tip deflection of each point's structure file is that point's table value.
         let tip = vec3(t.last().unwrap())[2];
-        assert_eq!(tip, outcome.points[k].summary.tip_deflection);
-        assert_eq!(t.len(), p.model.structures[0].beam.nodes.len());
+        let row: Vec<&str> = csv.lines().nth(k + 1).unwrap().split(',').collect();
+        assert_eq!(tip, row[col].parse::<f64>().unwrap());
+        assert_eq!(t.len(), case.surface[0].n_span_nodes);
     }
 }

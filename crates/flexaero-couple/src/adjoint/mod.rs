@@ -33,7 +33,7 @@ use faer::Mat;
 use faer::linalg::solvers::{PartialPivLu, Solve};
 use flexaero_aero::viscous::{MeshViscousDrag, ViscousFlow};
 use flexaero_aero::vlm::partials::{
-    CompressibleFlow, FlowGradient, ForceModel, MachNumber, ResidualFlow, VlmResidualModel,
+    CompressibleFlow, FlowGradient, ForceModel, MachNumber, ResidualFlow, VlmResidual,
 };
 use flexaero_core::Vec3;
 use flexaero_geom::SurfaceMesh;
@@ -144,7 +144,7 @@ impl TotalDerivatives {
 /// The static aeroelastic residual of one surface on one beam with its partials.
 #[derive(Debug, Clone)]
 pub struct CoupledResidual {
-    aero: VlmResidualModel,
+    aero: VlmResidual,
     map: MeshBeamMap,
     /// The beam template: materials, orientations and support; nodes, radii and thicknesses
     /// are replaced by those of the inputs.
@@ -227,7 +227,7 @@ impl CoupledResidual {
         tip_node: usize,
     ) -> Result<Self, CoupleError> {
         beam.validate()?;
-        let aero = VlmResidualModel::new(mesh)?;
+        let aero = VlmResidual::new(mesh)?;
         let map = MeshBeamMap {
             n_chord_nodes: mesh.n_chord_nodes,
             n_span_nodes: mesh.n_span_nodes,

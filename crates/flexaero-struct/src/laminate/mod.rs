@@ -8,7 +8,8 @@
 //! - [`in_plane_constraints`] with [`in_plane_constraints_jacobian`]: the feasible region;
 //! - membrane strain → [`ply_strains`] → [`ply_stresses`] → [`tsai_wu_failure_index`],
 //!   [`laminate_failure_index`] (first ply) and [`omni_failure_index`] (every angle);
-//! - [`StackingTarget`] → [`closest_stacking_discrete`] / [`closest_stacking_continuous`].
+//! - [`StackingTarget`] → [`closest_stacking_discrete`] / [`closest_stacking_continuous`];
+//! - [`refine_stacking`]: a local search on the angle grid scored by the caller (in degrees).
 //!
 //! Angles in radians; the fibre angle θ is measured from the laminate x axis toward y.
 
@@ -18,6 +19,7 @@ pub mod feasibility;
 pub mod lamination_parameters;
 pub mod ply;
 pub mod stacking;
+pub mod stacking_search;
 
 pub use clt::{Abd, Laminate, Ply, rotated_reduced_stiffness};
 pub use failure::{
@@ -37,6 +39,7 @@ pub use stacking::{
     StackingFit, StackingTarget, closest_stacking_continuous, closest_stacking_discrete,
     stacking_misfit,
 };
+pub use stacking_search::{LaminateScore, Refinement, neighbours, refine_stacking, stacking_key};
 
 #[cfg(test)]
 mod tests;

@@ -1,23 +1,16 @@
-//! The self-contained HTML report (`report.html`): a case summary and inline SVG plots, with
-//! no scripts, fonts or other external resources.
+//! The self-contained HTML report (`report.html`): a page of sections with tables and inline
+//! SVG plots ([`plot`]), with no scripts, fonts or other external resources.
 //!
-//! Each study contributes its part of the report as [`ReportSection`]s: the static study's
-//! sections are in [`static_study`], the sweep's in [`sweep`], the optimisation's in
-//! [`optimisation`], the F1 tailoring study's in [`tailoring`]. A new study (optimisation
-//! history, time histories, eigenvalue maps) adds its own sections and a reader of its results
-//! folder, and touches nothing else. Every report is re-created from its results folder alone
-//! by [`render_results_folder`] (`flexaero report DIR`).
+//! This module knows no study: each study builds its [`ReportSection`]s from the files of its
+//! results folder (read back, so `flexaero report DIR` re-creates the page) and renders them
+//! with [`Report::to_html`].
 
-pub mod optimisation;
 pub mod plot;
-pub mod static_study;
-pub mod sweep;
-pub mod tailoring;
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
 
 use crate::FlexaeroError;
+pub use crate::markup::escape as escape_html;
 
 /// One part of a report: a heading and an HTML fragment (tables, inline `<svg>` plots).
 pub trait ReportSection {
@@ -35,22 +28,6 @@ pub struct Report<'a> {
     pub subtitle: String,
     /// The sections.
     pub sections: Vec<Box<dyn ReportSection + 'a>>,
-}
-
-/// Escapes `&`, `<`, `>`, `"` and `'` for HTML text and attribute values.
-pub fn escape_html(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 /// A two-column HTML table of (quantity, value) rows.
@@ -128,47 +105,6 @@ impl Report<'_> {
         );
         Ok(out)
     }
-}
-
-/// The report of a results folder as HTML, from its files alone: an optimisation
-/// (`optimisation.json`, `history.sqlite`), a tailoring study (`speed_sweep.csv`,
-/// `summary.md`), a sweep (`sweep.csv`) or a static analysis (`summary.json`, `spanwise.csv`,
-/// `geometry.json`).
-pub fn render_results_folder(dir: &Path) -> Result<String, FlexaeroError> {
-    if dir
-        .join(crate::optimisation::run::OPTIMISATION_JSON)
-        .is_file()
-    {
-        optimisation::OptimisationRecord::read(dir)?
-            .report()
-            .to_html()
-    } else if dir
-        .join(crate::tailoring::results::TAILORING_FILES[0])
-        .is_file()
-    {
-        tailoring::TailoringRecord::read(dir)?.report().to_html()
-    } else if dir.join(sweep::SWEEP_CSV).is_file() {
-        sweep::SweepRecord::read(dir)?.report().to_html()
-    } else {
-        static_study::StaticRecord::read(dir)?.report().to_html()
-    }
-}
-
-/// Re-creates `dir/report.html` from the folder's files; the page is written to a temporary
-/// name and renamed, so a failure leaves the old report in place. Returns the report's path.
-pub fn write_report(dir: &Path) -> Result<PathBuf, FlexaeroError> {
-    let html = render_results_folder(dir)?;
-    let path = dir.join("report.html");
-    crate::writers::write_file_atomically(&path, html.as_bytes())?;
-    Ok(path)
-}
-
-/// Reads a text file of a results folder.
-pub(crate) fn read_text(path: &Path) -> Result<String, FlexaeroError> {
-    std::fs::read_to_string(path).map_err(|e| FlexaeroError::Io {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })
 }
 
 /// A CSV table read by header name: `columns[name][row]` as numbers (NaN where a cell is

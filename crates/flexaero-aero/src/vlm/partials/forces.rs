@@ -4,15 +4,14 @@
 use flexaero_core::Vec3;
 
 use super::{
-    CompressibleFlow, FlowGradient, ForceModel, Geometry, Seeds, VlmResidualModel, length_error,
-    stretch,
+    CompressibleFlow, FlowGradient, ForceModel, Geometry, Seeds, VlmResidual, length_error, stretch,
 };
 use crate::AeroError;
 use crate::vlm::aic::{KernelScratch, SegmentStrengths, bound_velocities_into};
 use crate::vlm::forces::panel_forces_into;
 use crate::vlm::lattice::Lattice;
 
-impl VlmResidualModel {
+impl VlmResidual {
     /// Physical induced velocities v_ind(m_k) = T v'(S(m_k)) \[m/s\] at the bound-segment
     /// midpoints, by the production [`crate::vlm::aic::bound_velocities_into`]: every ring and
     /// mirror image, the panel's own bound segment left out.

@@ -43,26 +43,26 @@
 //! panel's own bound segment left out (its contribution on its own line is zero); or the
 //! free-stream part only, f_k = ρ V∞ × l_k Γnet_k.
 //!
-//! **Trefftz plane** ([`VlmResidualModel::trefftz_drag`]): the production
+//! **Trefftz plane** ([`VlmResidual::trefftz_drag`]): the production
 //! [`crate::vlm::trefftz::trefftz_drag`] as a function of (Γ, X, α).
 //!
-//! **Partials.** `∂R_a/∂Γ = A` ([`VlmResidualModel::influence_matrix`]); vector–Jacobian
-//! products ψᵀ ∂R_a/∂(Γ, X, α, U) ([`VlmResidualModel::tangency_residual_vjp`]) by one reverse
+//! **Partials.** `∂R_a/∂Γ = A` ([`VlmResidual::influence_matrix`]); vector–Jacobian
+//! products ψᵀ ∂R_a/∂(Γ, X, α, U) ([`VlmResidual::tangency_residual_vjp`]) by one reverse
 //! sweep per evaluation point over the unique segments of the lattice (spanwise, chordwise,
 //! legs) with their net circulations, O(N²) like the assembly (rayon over a fixed number of
 //! row chunks, summed in chunk order, so results are deterministic and independent of the
 //! thread count), with the analytic gradients of the segment and semi-infinite kernels with
 //! respect to the evaluation point, the end points and the wake direction, of the stretching
 //! with respect to β, and of the normal n = c/|c|, c = (X₁₁ − X₀₀) × (X₀₁ − X₁₀); the same for
-//! the weighted panel forces Σ_k w_k · f_k ([`VlmResidualModel::forces_vjp`]), the wind-axis
+//! the weighted panel forces Σ_k w_k · f_k ([`VlmResidual::forces_vjp`]), the wind-axis
 //! lift and near-field drag, and the Trefftz drag. Measured on the 2-core development machine
 //! (other builds running, so ±50 %): 320 panels (40 × 8, symmetric) ≈ 12–17 ms per VJP,
 //! 1000 panels (100 × 10) ≈ 200 ms, against a production solve of ≈ 3 ms and ≈ 33 ms.
 //!
-//! The first slice's incompressible, free-stream-force functions ([`VlmResidualModel::aic`],
-//! [`VlmResidualModel::residual`], [`VlmResidualModel::residual_vjp`],
-//! [`VlmResidualModel::panel_forces`], [`VlmResidualModel::force_vjp`],
-//! [`VlmResidualModel::lift`], [`VlmResidualModel::lift_gradient`]) remain as thin wrappers
+//! The first slice's incompressible, free-stream-force functions ([`VlmResidual::aic`],
+//! [`VlmResidual::residual`], [`VlmResidual::residual_vjp`],
+//! [`VlmResidual::panel_forces`], [`VlmResidual::force_vjp`],
+//! [`VlmResidual::lift`], [`VlmResidual::lift_gradient`]) remain as thin wrappers
 //! (M = 0, [`ForceModel::FreeStream`]).
 
 mod forces;
@@ -284,7 +284,7 @@ impl From<FlowGradient> for VlmGradient {
 
 impl FlowGradient {
     /// Σ_r seed(r) · `rows[r]`: the vector–Jacobian product of row-wise Jacobians
-    /// ([`VlmResidualModel::tangency_residual_jacobian`], [`VlmResidualModel::forces_jacobian`])
+    /// ([`VlmResidual::tangency_residual_jacobian`], [`VlmResidual::forces_jacobian`])
     /// with the seed vector, as dense products. `None` for no rows.
     pub fn weighted_sum(rows: &[FlowGradient], seed: impl Fn(usize) -> f64) -> Option<Self> {
         let first = rows.first()?;
@@ -336,7 +336,7 @@ pub enum ForceModel {
 
 /// The residual model of one surface (topology only; vertices are passed to every call).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct VlmResidualModel {
+pub struct VlmResidual {
     /// Chordwise nodes.
     pub n_chord_nodes: usize,
     /// Spanwise nodes.
@@ -527,7 +527,7 @@ fn length_error(quantity: &str, value: usize, range: &'static str) -> AeroError 
     }
 }
 
-impl VlmResidualModel {
+impl VlmResidual {
     /// The model of `mesh` (its topology and symmetry flag). Errors: fewer than 2 × 2 nodes or a
     /// vertex count that does not match.
     pub fn new(mesh: &SurfaceMesh) -> Result<Self, AeroError> {

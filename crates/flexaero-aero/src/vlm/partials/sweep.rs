@@ -4,7 +4,7 @@
 
 use flexaero_core::Vec3;
 
-use super::{Geometry, MIRROR, Seeds, VlmResidualModel, leg_kernel, segment_kernel};
+use super::{Geometry, MIRROR, Seeds, VlmResidual, leg_kernel, segment_kernel};
 use crate::vlm::biot_savart::INV_FOUR_PI;
 
 /// Net circulations of the unique segments: spanwise (i, j): Γ(i,j) − Γ(i−1,j), index
@@ -16,7 +16,7 @@ pub(super) struct Strengths {
     leg: Vec<f64>,
 }
 
-impl VlmResidualModel {
+impl VlmResidual {
     pub(super) fn strengths(&self, gamma: &[f64]) -> Strengths {
         let (nc, ns) = (self.n_chord_nodes - 1, self.n_span_nodes - 1);
         let at = |i: usize, j: usize| gamma[i * ns + j];

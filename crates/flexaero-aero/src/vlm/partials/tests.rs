@@ -55,7 +55,7 @@ fn dense_solve(a: &[f64], b: &[f64]) -> Vec<f64> {
 fn residual_model_reproduces_production_circulations() {
     for symmetric in [true, false] {
         let m = mesh(symmetric);
-        let model = VlmResidualModel::new(&m).unwrap();
+        let model = VlmResidual::new(&m).unwrap();
         let f = flow();
         let a = model.aic(&m.vertices, &f).unwrap();
         let zero = vec![0.0; model.n_panels()];
@@ -99,7 +99,7 @@ fn check(analytic: f64, fd: f64, floor: f64, what: &str) {
 fn residual_vjp_matches_central_differences() {
     for symmetric in [true, false] {
         let m = mesh(symmetric);
-        let model = VlmResidualModel::new(&m).unwrap();
+        let model = VlmResidual::new(&m).unwrap();
         let f = flow();
         let n = model.n_panels();
         let gamma: Vec<f64> = (0..n).map(|k| 2.0 + pseudo_random(k)).collect();
@@ -141,7 +141,7 @@ fn residual_vjp_matches_central_differences() {
 #[test]
 fn force_and_lift_gradients_match_central_differences() {
     let m = mesh(true);
-    let model = VlmResidualModel::new(&m).unwrap();
+    let model = VlmResidual::new(&m).unwrap();
     let f = flow();
     let n = model.n_panels();
     let gamma: Vec<f64> = (0..n).map(|k| 2.0 + pseudo_random(k)).collect();
@@ -198,7 +198,7 @@ fn force_and_lift_gradients_match_central_differences() {
 #[test]
 fn bad_input_is_an_error() {
     let m = mesh(true);
-    let model = VlmResidualModel::new(&m).unwrap();
+    let model = VlmResidual::new(&m).unwrap();
     let mut f = flow();
     f.speed = -1.0;
     assert!(matches!(

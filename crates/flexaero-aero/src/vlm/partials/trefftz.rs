@@ -15,7 +15,7 @@
 use flexaero_core::Vec3;
 
 use super::forces::check_area;
-use super::{CompressibleFlow, FlowGradient, VlmResidualModel};
+use super::{CompressibleFlow, FlowGradient, VlmResidual};
 use crate::AeroError;
 
 const TWO_PI: f64 = 2.0 * std::f64::consts::PI;
@@ -25,7 +25,7 @@ const CORE: f64 = 1e-12;
 /// One projected trailing vortex: (η, ζ, g, column q, mirror sign).
 type Vortex = (f64, f64, f64, usize, f64);
 
-impl VlmResidualModel {
+impl VlmResidual {
     fn trefftz_vortices(&self, ring: &[Vec3], gamma: &[f64], lhat: Vec3) -> Vec<Vortex> {
         let nc = self.n_chord_nodes - 1;
         let nn = self.n_span_nodes;

@@ -1,0 +1,26 @@
+//! The studies flexaero ships, one module each, and the registry of them.
+//!
+//! - [`static_study`]: one static aeroelastic equilibrium (`kind = "static"`, the default).
+//! - [`sweep`]: a grid over dotted case keys of any study (`kind = "sweep"`).
+//! - [`polar`]: angle-of-attack polar of the flexible and the rigid vehicle (`kind = "polar"`).
+//! - [`optimisation`]: gradient-based design optimisation with the coupled adjoint
+//!   (`kind = "optimisation"`).
+//!
+//! Studies of applications live in their own crates and join a registry with
+//! [`crate::study::Registry::with`] (the F1 rear-wing tailoring study: `flexaero-f1`).
+
+pub mod optimisation;
+pub mod polar;
+pub mod static_study;
+pub mod sweep;
+
+use crate::study::Registry;
+
+/// The registry of the studies of this crate.
+pub fn registry() -> Registry {
+    Registry::empty()
+        .with(static_study::StaticStudy)
+        .with(sweep::SweepStudy)
+        .with(polar::PolarStudy)
+        .with(optimisation::OptimisationStudy)
+}

@@ -1,0 +1,110 @@
+//! Closed bodies and the panel method's settings from the case.
+
+use std::path::Path;
+
+use flexaero_aero::panel::{LinearSolver, PanelSettings, WakeRelaxation};
+use flexaero_core::Vec3;
+use flexaero_geom::surface_mesh_io::{read_nastran_file, read_node_connectivity_file};
+use flexaero_geom::{BodyOfRevolution, BodyProfile, GertlerHull, PanelMesh};
+
+use crate::FlexaeroError;
+use crate::case::{Body, BodyShape, MeshFormat, PanelCase, PanelSolverKind, RevolutionProfile};
+
+/// The solver settings of `[aero.panel]`.
+pub fn panel_settings(p: &PanelCase) -> PanelSettings {
+    PanelSettings {
+        far_field: p.far_field_diameters,
+        solver: match p.solver {
+            PanelSolverKind::Auto => LinearSolver::Auto,
+            PanelSolverKind::DenseLu => LinearSolver::DenseLu,
+            PanelSolverKind::Gmres => LinearSolver::Gmres,
+        },
+        dense_limit: p.dense_limit,
+        gmres_tolerance: p.gmres_tolerance,
+        gmres_max_iterations: p.gmres_max_iterations,
+        block_size: p.block_size,
+        wake_length: p.wake_length_ref_lengths,
+        core_radius: p.core_radius_edge_lengths,
+        relaxation: p.relaxation.as_ref().map(|r| WakeRelaxation {
+            max_iterations: r.max_iterations,
+            tolerance: r.tolerance,
+            factor: r.factor,
+            rows: r.rows,
+            relaxed_length: r.relaxed_length_ref_lengths,
+        }),
+    }
+}
+
+/// The body of revolution (if any) and the panel mesh of a `[[body]]`.
+pub fn build_body(
+    b: &Body,
+    base_dir: &Path,
+) -> Result<(Option<BodyOfRevolution>, PanelMesh), FlexaeroError> {
+    let geometry = |source| FlexaeroError::Geometry {
+        surface: b.name.clone(),
+        source,
+    };
+    match &b.shape {
+        BodyShape::MeshFile { path, format } => {
+            let path = base_dir.join(path);
+            let mut mesh = match format {
+                MeshFormat::NodeConnectivity => read_node_connectivity_file(&path),
+                MeshFormat::Nastran => read_nastran_file(&path),
+            }
+            .map_err(geometry)?;
+            mesh.name = b.name.clone();
+            mesh.symmetric = b.symmetric;
+            mesh.validate().map_err(geometry)?;
+            Ok((None, mesh))
+        }
+        BodyShape::Revolution {
+            profile,
+            n_axial,
+            n_circumferential,
+        } => {
+            let profile = match *profile {
+                RevolutionProfile::Sphere { radius_m } => BodyProfile::Sphere { radius: radius_m },
+                RevolutionProfile::ProlateEllipsoid {
+                    length_m,
+                    diameter_m,
+                } => BodyProfile::ProlateEllipsoid {
+                    length: length_m,
+                    diameter: diameter_m,
+                },
+                RevolutionProfile::Gertler {
+                    length_m,
+                    slenderness,
+                } => BodyProfile::Gertler(GertlerHull::series58_parent(length_m, slenderness)),
+            };
+            let body = BodyOfRevolution {
+                name: b.name.clone(),
+                profile,
+                nose: Vec3::from(b.origin_m),
+                n_axial: *n_axial,
+                n_circumferential: *n_circumferential,
+                symmetric: b.symmetric,
+            };
+            let mesh = body.mesh().map_err(geometry)?;
+            Ok((Some(body), mesh))
+        }
+    }
+}
+
+/// Reference values of a body: frontal area π D²/4 of its largest diameter D, length, D (the
+/// extents of the mesh's bounding box, a half mesh counted with its image).
+pub fn body_reference(mesh: &PanelMesh) -> (f64, f64, f64) {
+    let mut lo = Vec3::repeat(f64::INFINITY);
+    let mut hi = Vec3::repeat(f64::NEG_INFINITY);
+    for p in &mesh.nodes {
+        lo = lo.inf(p);
+        hi = hi.sup(p);
+        if mesh.symmetric {
+            let m = Vec3::new(p.x, -p.y, p.z);
+            lo = lo.inf(&m);
+            hi = hi.sup(&m);
+        }
+    }
+    let e = hi - lo;
+    let d = e.y.max(e.z);
+    (0.25 * std::f64::consts::PI * d * d, e.x, d)
+}

@@ -1,0 +1,353 @@
+//! From a validated [`Case`] to the vehicle the solvers take: the geometry and aero meshes
+//! of every surface, the beams and transfers of the flexible ones, the bodies of the panel
+//! method and the reference values. The flight condition ([`FlightCondition`]) is separate:
+//! it is passed to every analysis.
+//!
+//! - [`surface`]: airfoils, planform definitions and the built geometry.
+//! - [`structure`]: tube spars and composite torsion boxes as beams.
+//! - [`body`]: bodies of revolution, imported surface meshes, the panel method's settings.
+//! - [`flight`]: the flight condition against the standard atmosphere.
+
+pub mod body;
+pub mod flight;
+pub mod structure;
+pub mod surface;
+
+use std::path::Path;
+
+use flexaero_aero::ReferenceValues;
+use flexaero_aero::panel::PanelSettings;
+use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, StripSection};
+use flexaero_core::Vec3;
+use flexaero_couple::transfer::{SurfaceTransfer, TransferKind};
+use flexaero_couple::{AeroelasticConfiguration, FlexibleSurface, PanelWingTransfer};
+use flexaero_geom::{BodyOfRevolution, LiftingSurface, PanelMesh, SurfaceMesh};
+use flexaero_struct::{NodalLoads, SectionBeamElement};
+
+use crate::FlexaeroError;
+use crate::case::{AeroKind, Case, FormFactorMachKind, TransferSpec};
+pub use body::{body_reference, build_body, panel_settings};
+pub use flight::{FlightCondition, MAX_MACH};
+pub use structure::{
+    BSPLINE_DEGREE, StructureSections, SurfaceStructure, build_box_beam, build_structure,
+    build_tube_beam, ply_material,
+};
+pub use surface::{
+    SurfaceMounting, build_geometry, build_surface, load_airfoil, mirror_vertically,
+    surface_definition,
+};
+
+/// Default RBF support radius in spans of the modelled part: a global support. On the
+/// sailplane wing the CL difference to the rigid link falls from 0.8 % at five node spacings
+/// (1.5 m) to below 0.1 % at twice the half span; the beams here have few enough nodes for the
+/// dense interpolation this implies.
+pub const DEFAULT_RBF_SUPPORT_SPANS: f64 = 2.0;
+
+/// Everything the analyses need of a case's vehicle, built once.
+#[derive(Debug, Clone)]
+pub struct Vehicle {
+    /// The case's name.
+    pub name: String,
+    /// The geometry of every surface, in case order.
+    pub surfaces: Vec<LiftingSurface>,
+    /// How each surface is mounted (t/c override, inverted), in case order.
+    pub mountings: Vec<SurfaceMounting>,
+    /// The flexible surfaces' structures, in the order of `lattice.flexible`.
+    pub structures: Vec<SurfaceStructure>,
+    /// Coefficient reference values.
+    pub reference: ReferenceValues,
+    /// The vortex-lattice configuration: camber meshes of every surface, the beams and
+    /// transfers of the flexible ones (their beams carry [`SectionBeamElement`]s, tubes or
+    /// composite boxes).
+    pub lattice: AeroelasticConfiguration<SurfaceMesh, SurfaceTransfer, SectionBeamElement>,
+    /// The panel-method configuration, present when `aero.kind = "panel"`.
+    pub panel: Option<PanelConfiguration>,
+    /// The skin-friction and form-factor model of the strip viscous drag (`aero.viscous`);
+    /// `None`: no viscous drag.
+    pub viscous: Option<SkinFriction>,
+}
+
+/// The panel-method side of a vehicle (`aero.kind = "panel"`).
+#[derive(Debug, Clone)]
+pub struct PanelConfiguration {
+    /// Panel-method settings from `[aero.panel]`.
+    pub settings: PanelSettings,
+    /// The configuration on panel meshes: the thick surfaces first (case order), then the
+    /// bodies (case order); flexible surfaces carry a [`PanelWingTransfer`].
+    pub coupled: AeroelasticConfiguration<PanelMesh, PanelWingTransfer, SectionBeamElement>,
+    /// Number of thick surfaces at the front of `coupled.meshes`.
+    pub n_surfaces: usize,
+    /// The bodies of revolution, in case order (`None` for mesh-file bodies).
+    pub bodies: Vec<Option<BodyOfRevolution>>,
+}
+
+impl Vehicle {
+    /// The strip viscous-drag estimate of surface `k` on its (deformed) mesh with S_ref = 1 m²,
+    /// so that it gives D_v/q; strip t/c and (x/c)_m are the means of the two bounding
+    /// sections'. Every analysis and the adjoint use it; `None` when the vehicle has no
+    /// viscous model.
+    pub fn viscous_drag_model(&self, k: usize) -> Result<Option<MeshViscousDrag>, FlexaeroError> {
+        let Some(friction) = self.viscous else {
+            return Ok(None);
+        };
+        let surface = &self.surfaces[k];
+        let sections = surface
+            .sections
+            .windows(2)
+            .map(|w| StripSection {
+                thickness_to_chord: 0.5 * (w[0].thickness_to_chord + w[1].thickness_to_chord),
+                max_thickness_position: 0.5
+                    * (w[0].max_thickness_position + w[1].max_thickness_position),
+            })
+            .collect();
+        Ok(Some(MeshViscousDrag::new(
+            &surface.mesh,
+            sections,
+            friction,
+            1.0,
+        )?))
+    }
+
+    /// True when a surface is mounted upside down (a race-car wing making downforce).
+    pub fn has_inverted_surface(&self) -> bool {
+        self.mountings.iter().any(|m| m.inverted)
+    }
+
+    /// Validates `case` and builds its vehicle; relative airfoil and mesh files resolve against
+    /// `base_dir`.
+    pub fn build(case: &Case, base_dir: &Path) -> Result<Self, FlexaeroError> {
+        case.validate()?;
+        let mut surfaces = Vec::with_capacity(case.surface.len());
+        let mut mountings = Vec::with_capacity(case.surface.len());
+        for s in &case.surface {
+            let (definition, mounting) = surface_definition(s, base_dir)?;
+            surfaces.push(build_geometry(definition, &mounting)?);
+            mountings.push(mounting);
+        }
+        let bodies = case
+            .body
+            .iter()
+            .map(|b| build_body(b, base_dir))
+            .collect::<Result<Vec<_>, _>>()?;
+        let r = &case.reference;
+        // Defaults from the first surface; a case of bodies only takes the first body's
+        // frontal area, length and largest diameter.
+        let (area, chord, span) = match surfaces.first() {
+            Some(s) => (
+                s.definition.planform_area(),
+                s.definition.mean_aerodynamic_chord(),
+                s.definition.span,
+            ),
+            None => body_reference(&bodies[0].1),
+        };
+        let reference = ReferenceValues {
+            area: r.area_m2.unwrap_or(area),
+            chord: r.chord_m.unwrap_or(chord),
+            span: r.span_m.unwrap_or(span),
+            moment_point: Vec3::from(r.moment_point_m),
+        };
+        let panel = case.aero.kind == AeroKind::Panel;
+        if panel && let Some(k) = case.surface.iter().position(|s| s.inverted) {
+            return Err(FlexaeroError::Invalid {
+                key: format!("surface[{k}].inverted"),
+                reason: "is supported with aero.kind = \"vlm\" only (the thick panel wing is \
+                         not mirrored)"
+                    .into(),
+            });
+        }
+        let thick = if panel {
+            surfaces
+                .iter()
+                .map(|s| {
+                    s.definition
+                        .build_thick()
+                        .map_err(|source| FlexaeroError::Geometry {
+                            surface: s.definition.name.clone(),
+                            source,
+                        })
+                })
+                .collect::<Result<Vec<_>, _>>()?
+        } else {
+            Vec::new()
+        };
+        let mut structures = Vec::new();
+        let mut flexible = Vec::new();
+        let mut panel_flexible = Vec::new();
+        for (k, (spec, geometry)) in case.surface.iter().zip(&surfaces).enumerate() {
+            let Some(st) = &spec.structure else { continue };
+            let structure = build_structure(spec, geometry)?;
+            let beam = structure.beam.clone();
+            let kind = match st.transfer {
+                TransferSpec::RigidLink => TransferKind::RigidLink,
+                TransferSpec::Rbf => TransferKind::Rbf {
+                    support_radius_m: st.rbf_support_radius_m.unwrap_or_else(|| {
+                        let extent = if spec.symmetric { 0.5 } else { 1.0 } * spec.span_m;
+                        DEFAULT_RBF_SUPPORT_SPANS * extent
+                    }),
+                },
+            };
+            let transfer = kind.build(
+                &geometry.mesh,
+                &beam.nodes,
+                (0..geometry.mesh.n_span_nodes).collect(),
+            )?;
+            if panel {
+                let transfer = match kind {
+                    TransferKind::RigidLink => PanelWingTransfer::rigid_link(
+                        &thick[k],
+                        &beam.nodes,
+                        (0..geometry.mesh.n_span_nodes).collect(),
+                    ),
+                    TransferKind::Rbf { support_radius_m } => {
+                        PanelWingTransfer::rbf(&thick[k], &beam.nodes, support_radius_m)
+                    }
+                }?;
+                panel_flexible.push(FlexibleSurface {
+                    surface: k,
+                    beam: beam.clone(),
+                    transfer,
+                    weight: st.include_weight,
+                    applied_loads: NodalLoads::zeros(beam.nodes.len()),
+                });
+            }
+            structures.push(SurfaceStructure {
+                surface: k,
+                ..structure
+            });
+            flexible.push(FlexibleSurface {
+                surface: k,
+                applied_loads: NodalLoads::zeros(beam.nodes.len()),
+                beam,
+                transfer,
+                weight: st.include_weight,
+            });
+        }
+        let lattice = AeroelasticConfiguration {
+            meshes: surfaces.iter().map(|s| s.mesh.clone()).collect(),
+            flexible,
+        };
+        let panel = panel.then(|| {
+            let n_surfaces = thick.len();
+            let mut meshes = thick;
+            let mut revolution = Vec::with_capacity(bodies.len());
+            for (body, mesh) in bodies {
+                revolution.push(body);
+                meshes.push(mesh);
+            }
+            PanelConfiguration {
+                settings: panel_settings(&case.aero.panel),
+                coupled: AeroelasticConfiguration {
+                    meshes,
+                    flexible: panel_flexible,
+                },
+                n_surfaces,
+                bodies: revolution,
+            }
+        });
+        let viscous = case.aero.viscous.then_some(SkinFriction {
+            transition_x_over_c: case.aero.transition_x_over_c,
+            form_factor_mach: match case.aero.form_factor_mach {
+                FormFactorMachKind::Raymer => FormFactorMach::Raymer,
+                FormFactorMachKind::None => FormFactorMach::None,
+            },
+        });
+        Ok(Self {
+            name: case.case.name.clone(),
+            surfaces,
+            mountings,
+            structures,
+            reference,
+            lattice,
+            panel,
+            viscous,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::case::{Spar, Surface};
+    use flexaero_struct::laminate::{LaminationParameters, PlyMaterial};
+
+    fn skin_parameters(case: &mut Case) -> &mut Option<[f64; 4]> {
+        match &mut case.surface[0].structure.as_mut().unwrap().spar {
+            Spar::CompositeBox(b) => &mut b.skin.lamination_parameters,
+            Spar::Tube(_) => panic!("the F1 wing is a composite box"),
+        }
+    }
+
+    fn f1_case() -> Case {
+        Case::from_toml(
+            include_str!("../../../../cases/f1-rear-wing.toml"),
+            "cases/f1-rear-wing.toml",
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn default_ply_is_t300_5208_of_tsai_and_hahn() {
+        // PlyCase::default must be PlyMaterial::t300_5208 (Tsai & Hahn 1980) exactly.
+        let t = 0.075e-3;
+        assert_eq!(
+            ply_material(None, t),
+            PlyMaterial::t300_5208_with_thickness(t)
+        );
+    }
+
+    #[test]
+    fn lamination_parameters_of_real_stacks_pass_and_points_outside_fail() {
+        // Every stacking sequence's V lies in the feasible region; unidirectional laminates
+        // lie on its boundary g0 = 0 (to round-off, inside the 1e-9 tolerance).
+        let stacks: [&[f64]; 5] = [
+            &[0.0],
+            &[30.0, 30.0],
+            &[0.0, 90.0],
+            &[45.0, -45.0, -45.0, 45.0],
+            &[0.0, 45.0, -45.0, 90.0],
+        ];
+        for stack in stacks {
+            let mut case = f1_case();
+            let angles: Vec<f64> = stack.iter().map(|a: &f64| a.to_radians()).collect();
+            let v = LaminationParameters::from_angles(&angles).unwrap().in_plane;
+            *skin_parameters(&mut case) = Some(v);
+            case.validate()
+                .unwrap_or_else(|e| panic!("{stack:?} (V = {v:?}): {e}"));
+        }
+        // V1 = 1 (all 0°) with V3 = −1 (all ±45°) cannot hold together: the left side is
+        // 2·1²·(1 + 1) + (−1)² = 5 > 1.
+        let mut case = f1_case();
+        *skin_parameters(&mut case) = Some([1.0, 0.0, -1.0, 0.0]);
+        let e = case.validate().unwrap_err().to_string();
+        assert!(
+            e.contains("= 5 is out of range") && e.contains("feasible"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn mirroring_a_surface_twice_restores_it_and_flips_z_and_twist_once() {
+        let case = f1_case();
+        let upright = build_surface(
+            &Surface {
+                inverted: false,
+                ..case.surface[0].clone()
+            },
+            Path::new("."),
+        )
+        .unwrap();
+        let inverted = build_surface(&case.surface[0], Path::new(".")).unwrap();
+        for (a, b) in upright.mesh.vertices.iter().zip(&inverted.mesh.vertices) {
+            assert_eq!((a.x, a.y, a.z), (b.x, b.y, -b.z));
+        }
+        for (a, b) in upright.sections.iter().zip(&inverted.sections) {
+            assert_eq!(a.twist, -b.twist);
+            // The chord line mirrors: chord_point(ξ) of the inverted section is the mirror image.
+            let (pa, pb) = (a.chord_point(0.7), b.chord_point(0.7));
+            assert!((pa.z + pb.z).abs() < 1e-15 && (pa.x - pb.x).abs() < 1e-15);
+        }
+        let mut twice = inverted.clone();
+        mirror_vertically(&mut twice, 0.0);
+        assert_eq!(twice.mesh.vertices, upright.mesh.vertices);
+    }
+}
