@@ -467,7 +467,7 @@ fn f1_selected_stackings_are_valid_and_keep_their_cdi_reductions() {
         .unwrap()
         .parse()
         .unwrap();
-    let allowed: Vec<f64> = case["tailoring"]["allowed_angles_deg"]
+    let allowed: Vec<f64> = case["study"]["allowed_angles_deg"]
         .as_array()
         .unwrap()
         .iter()
