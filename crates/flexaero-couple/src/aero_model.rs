@@ -23,6 +23,7 @@ use flexaero_geom::{PanelMesh, SurfaceMesh};
 use flexaero_struct::{NodalDisplacements, NodalLoads};
 
 use crate::CoupleError;
+use crate::transfer::rigid_link::ColumnLinks;
 use crate::transfer::{RbfTransfer, SurfaceTransfer, Transfer};
 
 /// An aerodynamic model as the coupled loop sees it: meshes in, per-surface forces out.
@@ -111,9 +112,8 @@ impl Aerodynamics for PanelMethod {
 /// How the nodes of a thick panel wing follow the beam.
 #[derive(Debug, Clone)]
 enum NodeMap {
-    /// Node column j rigidly linked to beam node `node_of_column[j]`:
-    /// δx = u_n + θ_n × (x − X_n).
-    RigidLink { node_of_column: Vec<usize> },
+    /// Node column j rigidly linked to beam node j ([`ColumnLinks`]).
+    RigidLink(ColumnLinks),
     /// Wendland C2 RBF from the beam nodes and their satellites to every mesh node.
     Rbf(Box<RbfTransfer>),
 }
@@ -133,7 +133,6 @@ pub struct PanelWingTransfer {
     base: PanelMesh,
     /// Undeformed beam nodes \[m\].
     nodes: Vec<Vec3>,
-    n_cols: usize,
     map: NodeMap,
 }
 
@@ -157,29 +156,24 @@ impl PanelWingTransfer {
         Ok((n_rows, n_cols))
     }
 
-    /// Rigid links: node column j of the thick wing `mesh` to beam node `node_of_column[j]` of
-    /// the beam `nodes` \[m\].
-    pub fn rigid_link(
-        mesh: &PanelMesh,
-        nodes: &[Vec3],
-        node_of_column: Vec<usize>,
-    ) -> Result<Self, CoupleError> {
-        let (_, n_cols) = Self::columns(mesh)?;
-        if node_of_column.len() != n_cols || node_of_column.iter().any(|&n| n >= nodes.len()) {
+    /// Rigid links: node column j of the thick wing `mesh` to node j of the beam `nodes` \[m\]
+    /// (one beam node per column).
+    pub fn rigid_link(mesh: &PanelMesh, nodes: &[Vec3]) -> Result<Self, CoupleError> {
+        let (n_rows, n_cols) = Self::columns(mesh)?;
+        if nodes.len() != n_cols {
             return Err(CoupleError::Mismatch {
                 surface: mesh.name.clone(),
                 reason: format!(
-                    "{n_cols} node columns need as many links to the {} beam nodes, got {:?}",
-                    nodes.len(),
-                    node_of_column
+                    "{n_cols} node columns need as many beam nodes, got {}",
+                    nodes.len()
                 ),
             });
         }
         Ok(Self {
             base: mesh.clone(),
             nodes: nodes.to_vec(),
-            n_cols,
-            map: NodeMap::RigidLink { node_of_column },
+
+            map: NodeMap::RigidLink(ColumnLinks { n_rows, n_cols }),
         })
     }
 
@@ -212,7 +206,7 @@ impl PanelWingTransfer {
         Ok(Self {
             base: mesh.clone(),
             nodes: nodes.to_vec(),
-            n_cols,
+
             map: NodeMap::Rbf(Box::new(rbf)),
         })
     }
@@ -225,16 +219,7 @@ impl PanelWingTransfer {
     /// The displacement of every mesh node \[m\] (H u).
     pub fn node_displacements(&self, u: &NodalDisplacements) -> Vec<Vec3> {
         match &self.map {
-            NodeMap::RigidLink { node_of_column } => self
-                .base
-                .nodes
-                .iter()
-                .enumerate()
-                .map(|(k, x)| {
-                    let n = node_of_column[k % self.n_cols];
-                    u.translation[n] + u.rotation[n].cross(&(x - self.nodes[n]))
-                })
-                .collect(),
+            NodeMap::RigidLink(links) => links.link(&self.base.nodes, &self.nodes, u),
             NodeMap::Rbf(t) => t.vertex_displacements(u),
         }
     }
@@ -254,14 +239,8 @@ impl PanelWingTransfer {
     /// Nodal beam loads of forces applied at the mesh nodes (Hᵀ f) \[N, N m\].
     pub fn node_loads(&self, node_forces: &[Vec3]) -> NodalLoads {
         match &self.map {
-            NodeMap::RigidLink { node_of_column } => {
-                let mut loads = NodalLoads::zeros(self.nodes.len());
-                for (k, (f, x)) in node_forces.iter().zip(&self.base.nodes).enumerate() {
-                    let n = node_of_column[k % self.n_cols];
-                    loads.force[n] += f;
-                    loads.moment[n] += (x - self.nodes[n]).cross(f);
-                }
-                loads
+            NodeMap::RigidLink(links) => {
+                links.link_transpose(&self.base.nodes, &self.nodes, node_forces)
             }
             NodeMap::Rbf(t) => t.vertex_loads(node_forces),
         }

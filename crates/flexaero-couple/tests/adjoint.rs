@@ -6,7 +6,7 @@
 use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, StripSection};
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
-use flexaero_couple::adjoint::{AdjointFunction, CoupledResidual, DesignInputs, MeshBeamMap};
+use flexaero_couple::adjoint::{AdjointFunction, CoupledResidual, DesignInputs, SparLine};
 use flexaero_geom::{Spacing, SurfaceDefinition};
 use flexaero_struct::beam::{BeamElement, Support};
 use flexaero_struct::{BeamModel, IsotropicMaterial, TubeSection};
@@ -35,7 +35,7 @@ fn definition(twist: &[f64], taper: f64) -> SurfaceDefinition {
 fn case() -> (CoupledResidual, DesignInputs) {
     let mesh = definition(&TWIST, TAPER).build().unwrap().mesh;
     let ns = mesh.n_span_nodes;
-    let map = MeshBeamMap {
+    let map = SparLine {
         n_chord_nodes: mesh.n_chord_nodes,
         n_span_nodes: ns,
         spar_chord_fraction: XI,

@@ -79,7 +79,7 @@ fn check(transfer: &PanelWingTransfer, n_nodes: usize, n_panels: usize) {
 #[test]
 fn rigid_link_panel_transfer_conserves_virtual_work() {
     let (mesh, nodes) = wing();
-    let t = PanelWingTransfer::rigid_link(&mesh, &nodes, (0..nodes.len()).collect()).unwrap();
+    let t = PanelWingTransfer::rigid_link(&mesh, &nodes).unwrap();
     check(&t, nodes.len(), mesh.panels.len());
 }
 
@@ -101,7 +101,7 @@ fn rigid_body_beam_motion_moves_the_panel_wing_rigidly() {
         rotation: vec![Vec3::zeros(); nodes.len()],
     };
     for t in [
-        PanelWingTransfer::rigid_link(&mesh, &nodes, (0..nodes.len()).collect()).unwrap(),
+        PanelWingTransfer::rigid_link(&mesh, &nodes).unwrap(),
         PanelWingTransfer::rbf(&mesh, &nodes, 10.0).unwrap(),
     ] {
         for d in t.node_displacements(&u) {
@@ -114,6 +114,6 @@ fn rigid_body_beam_motion_moves_the_panel_wing_rigidly() {
 fn a_mesh_without_span_columns_is_rejected_by_name() {
     let (mut mesh, nodes) = wing();
     mesh.span_columns = None;
-    let err = PanelWingTransfer::rigid_link(&mesh, &nodes, (0..nodes.len()).collect()).unwrap_err();
+    let err = PanelWingTransfer::rigid_link(&mesh, &nodes).unwrap_err();
     assert!(err.to_string().starts_with("surface 'wing':"), "{err}");
 }

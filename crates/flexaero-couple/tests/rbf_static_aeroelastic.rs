@@ -57,10 +57,8 @@ fn setup(
         },
         IsotropicMaterial::aluminium_7075(),
     );
-    let node_of_column: Vec<usize> = (0..mesh.n_span_nodes)
-        .map(|j| (j * n_elements + 12) / 24)
-        .collect();
-    let transfer = kind.build(&mesh, &beam.nodes, node_of_column).unwrap();
+    // The rigid link needs one beam node per mesh column (24 elements); the RBF takes any.
+    let transfer = kind.build(&mesh, &beam.nodes).unwrap();
     Loop {
         transfer,
         beam: LinearBeamSolver::new(&beam).unwrap(),

@@ -47,7 +47,7 @@ use crate::CoupleError;
 use crate::fixed_point::{
     CouplingMethod, CouplingSettings, CouplingStatus, FixedPointMap, solve_gauss_seidel_aitken,
 };
-pub use geometry::MeshBeamMap;
+pub use geometry::SparLine;
 
 /// The functions whose total derivatives the adjoint gives (full vehicle: a symmetric
 /// half-span model counts both halves).
@@ -145,7 +145,7 @@ impl TotalDerivatives {
 #[derive(Debug, Clone)]
 pub struct CoupledResidual {
     aero: VlmResidual,
-    map: MeshBeamMap,
+    map: SparLine,
     /// The beam template: materials, orientations and support; nodes, radii and thicknesses
     /// are replaced by those of the inputs.
     pub beam: BeamModel,
@@ -228,7 +228,7 @@ impl CoupledResidual {
     ) -> Result<Self, CoupleError> {
         beam.validate()?;
         let aero = VlmResidual::new(mesh)?;
-        let map = MeshBeamMap {
+        let map = SparLine {
             n_chord_nodes: mesh.n_chord_nodes,
             n_span_nodes: mesh.n_span_nodes,
             spar_chord_fraction,
@@ -305,7 +305,7 @@ impl CoupledResidual {
     }
 
     /// The mesh-to-beam map.
-    pub fn map(&self) -> &MeshBeamMap {
+    pub fn map(&self) -> &SparLine {
         &self.map
     }
 
@@ -385,7 +385,7 @@ impl CoupledResidual {
 
     fn deformed(&self, base: &[Vec3], nodes: &[Vec3], u: &NodalDisplacements) -> Vec<Vec3> {
         base.iter()
-            .zip(self.map.link(base, nodes, u))
+            .zip(self.map.links().link(base, nodes, u))
             .map(|(a, b)| a + b)
             .collect()
     }
@@ -649,7 +649,12 @@ impl CoupledResidual {
         let base = &inputs.base;
         let fp = self.function_partials(function, inputs, state)?;
         // ∂F/∂u including the aerodynamic part through X = X₀ + H u.
-        let fu_x = loads_vec(&self.map.link_transpose(base, nodes, &fp.aero.vertices));
+        let fu_x = loads_vec(
+            &self
+                .map
+                .links()
+                .link_transpose(base, nodes, &fp.aero.vertices),
+        );
         let rhs_u: Vec<f64> = fp.u.iter().zip(&fu_x).map(|(a, b)| a + b).collect();
         let mut adjoint = AdjointLoop {
             residual: self,
@@ -698,10 +703,9 @@ impl CoupledResidual {
             .collect();
         let mut g_x0 = g_x.clone();
         let mut g_nodes = fp.nodes.clone();
-        self.map
-            .link_geometry_vjp(&state.displacement, &g_x, &mut g_x0, &mut g_nodes);
-        self.map
-            .loads_geometry_vjp(&lin.forces, &psi_nodes, &mut g_x0, &mut g_nodes);
+        let links = self.map.links();
+        links.link_geometry_vjp(&state.displacement, &g_x, &mut g_x0, &mut g_nodes);
+        links.loads_geometry_vjp(&lin.forces, &psi_nodes, &mut g_x0, &mut g_nodes);
         let dku = stiffness_vjp(beam, &state.displacement, &psi_nodes)?;
         let dw = gravity_loads_vjp(beam, self.gravity, &loads_from_vec(&psi_s))?;
         let mut g_radius = fp.radius.clone();
@@ -778,7 +782,7 @@ impl FixedPointMap for PrimalLoop<'_> {
         let f = r
             .aero
             .forces(&x, &gamma, &self.flow, ForceModel::KuttaJoukowski)?;
-        let mut loads = r.map.loads(self.base, &self.nodes, &f);
+        let mut loads = r.map.links().lattice_loads(self.base, &self.nodes, &f);
         loads += &self.weight;
         Ok(to_vec(&self.solver.solve(&loads)?))
     }
@@ -834,7 +838,10 @@ impl AdjointLoop<'_> {
     ) -> Result<(Vec<f64>, FlowGradient, FlowGradient), CoupleError> {
         let r = self.residual;
         let (x, gamma, flow) = (self.x, self.gamma, self.flow);
-        let lambda = r.map.load_weights(self.base, self.nodes, &from_vec(psi_s));
+        let lambda = r
+            .map
+            .links()
+            .load_weights(self.base, self.nodes, &from_vec(psi_s));
         let fvjp = match &self.lin.force_rows {
             Some(rows) => FlowGradient::weighted_sum(rows, |q| lambda[q / 3][q % 3])
                 .ok_or_else(Self::no_rows)?,
@@ -868,8 +875,16 @@ impl FixedPointMap for AdjointLoop<'_> {
         self.stats.iterations += 1;
         let (_, rvjp, fvjp) = self.aero_adjoint(psi_s)?;
         let r = self.residual;
-        let a_u = loads_vec(&r.map.link_transpose(self.base, self.nodes, &rvjp.vertices));
-        let f_u = loads_vec(&r.map.link_transpose(self.base, self.nodes, &fvjp.vertices));
+        let a_u = loads_vec(
+            &r.map
+                .links()
+                .link_transpose(self.base, self.nodes, &rvjp.vertices),
+        );
+        let f_u = loads_vec(
+            &r.map
+                .links()
+                .link_transpose(self.base, self.nodes, &fvjp.vertices),
+        );
         let rhs: Vec<f64> = (0..self.rhs_u.len())
             .map(|i| self.rhs_u[i] - a_u[i] + f_u[i])
             .collect();

@@ -1,15 +1,7 @@
 //! Rigid-link transfer between a beam along the span and the vortex lattice of the same
-//! surface, the scheme of OpenAeroStruct (J. P. Jasa, J. T. Hwang and J. R. R. A. Martins,
-//! "Open-source coupled aerostructural optimization using Python", *Struct. Multidisc. Optim.*
-//! 57, 2018, §3.3), written so that it is exactly conservative.
-//!
-//! Every vertex of mesh column j is rigidly linked to beam node j: under small rotations it moves
-//! by u_j + θ_j × (x − X_j), where X_j is the undeformed node. The Kutta–Joukowski force of a
-//! panel acts at the midpoint of its bound vortex, whose end points are the quarter-chord points
-//! e_j, e_{j+1} of the panel's two edges; half of the force goes to each end point and through
-//! its rigid link to the node: F_j += F/2, M_j += (e_j − X_j) × F/2. Because the end points are
-//! fixed linear combinations of vertices, the bound-vortex midpoint moves by the mean of the
-//! end-point motions, and the load map is the exact transpose of the displacement map.
+//! surface: every vertex of mesh column j follows beam node j, and each panel's
+//! Kutta–Joukowski force reaches the nodes of its two edges through the bound-vortex end
+//! points — the one rigid link of [`super::rigid_link::ColumnLinks`], exactly conservative.
 
 use flexaero_aero::PanelForces;
 use flexaero_core::Vec3;
@@ -17,47 +9,39 @@ use flexaero_geom::SurfaceMesh;
 use flexaero_struct::{NodalDisplacements, NodalLoads};
 
 use super::Transfer;
+use super::rigid_link::ColumnLinks;
 use crate::CoupleError;
 
-/// The rigid-link transfer of one surface to one beam with a node per mesh column.
+/// The rigid-link transfer of one surface to one beam with a node per mesh column (column j
+/// to node j).
 #[derive(Debug, Clone)]
 pub struct BeamToLattice {
     base: SurfaceMesh,
-    /// Beam node of each mesh column.
-    node_of_column: Vec<usize>,
+    links: ColumnLinks,
     /// Undeformed beam node positions [m].
     nodes: Vec<Vec3>,
 }
 
 impl BeamToLattice {
-    /// Links column j of `mesh` to beam node `node_of_column[j]` at `nodes[..]`.
-    pub fn new(
-        mesh: &SurfaceMesh,
-        nodes: &[Vec3],
-        node_of_column: Vec<usize>,
-    ) -> Result<Self, CoupleError> {
-        if node_of_column.len() != mesh.n_span_nodes {
+    /// Links column j of `mesh` to beam node j at `nodes[j]`; the beam needs one node per
+    /// mesh column.
+    pub fn new(mesh: &SurfaceMesh, nodes: &[Vec3]) -> Result<Self, CoupleError> {
+        if nodes.len() != mesh.n_span_nodes {
             return Err(CoupleError::Mismatch {
                 surface: mesh.name.clone(),
                 reason: format!(
-                    "{} mesh columns but {} column-to-node links",
+                    "{} mesh columns but {} beam nodes (the rigid link needs one node per column)",
                     mesh.n_span_nodes,
-                    node_of_column.len()
-                ),
-            });
-        }
-        if let Some(&bad) = node_of_column.iter().find(|&&n| n >= nodes.len()) {
-            return Err(CoupleError::Mismatch {
-                surface: mesh.name.clone(),
-                reason: format!(
-                    "column linked to beam node {bad}, the beam has {}",
                     nodes.len()
                 ),
             });
         }
         Ok(Self {
             base: mesh.clone(),
-            node_of_column,
+            links: ColumnLinks {
+                n_rows: mesh.n_chord_nodes,
+                n_cols: mesh.n_span_nodes,
+            },
             nodes: nodes.to_vec(),
         })
     }
@@ -66,50 +50,17 @@ impl BeamToLattice {
     pub fn base(&self) -> &SurfaceMesh {
         &self.base
     }
-
-    /// Rigid-link displacement of point `x` attached to the node of column `j`.
-    #[inline]
-    fn link(&self, j: usize, x: &Vec3, u: &NodalDisplacements) -> Vec3 {
-        let n = self.node_of_column[j];
-        u.translation[n] + u.rotation[n].cross(&(x - self.nodes[n]))
-    }
-
-    /// Quarter-chord point of the edge of panel row `i` on column `j` (bound-vortex end point).
-    #[inline]
-    fn bound_end(&self, i: usize, j: usize) -> Vec3 {
-        let a = self.base.vertex(i, j);
-        let b = self.base.vertex(i + 1, j);
-        a + 0.25 * (b - a)
-    }
 }
 
 impl Transfer for BeamToLattice {
     fn deform(&self, u: &NodalDisplacements) -> SurfaceMesh {
-        let ns = self.base.n_span_nodes;
-        let displacement: Vec<Vec3> = self
-            .base
-            .vertices
-            .iter()
-            .enumerate()
-            .map(|(k, x)| self.link(k % ns, x, u))
-            .collect();
-        self.base.displaced(&displacement)
+        self.base
+            .displaced(&self.links.link(&self.base.vertices, &self.nodes, u))
     }
 
     fn loads(&self, f: &PanelForces) -> NodalLoads {
-        let mut loads = NodalLoads::zeros(self.nodes.len());
-        for i in 0..self.base.n_chord_panels() {
-            for j in 0..self.base.n_span_panels() {
-                let half = 0.5 * f.force[self.base.panel_index(i, j)];
-                for column in [j, j + 1] {
-                    let n = self.node_of_column[column];
-                    let arm = self.bound_end(i, column) - self.nodes[n];
-                    loads.force[n] += half;
-                    loads.moment[n] += arm.cross(&half);
-                }
-            }
-        }
-        loads
+        self.links
+            .lattice_loads(&self.base.vertices, &self.nodes, &f.force)
     }
 }
 
@@ -165,7 +116,7 @@ mod tests {
             rot in proptest::collection::vec(vec3(), 6),
         ) {
             let (mesh, nodes) = fixture(camber);
-            let t = BeamToLattice::new(&mesh, &nodes, (0..6).collect()).unwrap();
+            let t = BeamToLattice::new(&mesh, &nodes).unwrap();
             let u = NodalDisplacements { translation: trans, rotation: rot };
             let f = PanelForces { force: forces, at: Vec::new() };
             let deformed = t.deform(&u);
@@ -193,7 +144,7 @@ mod tests {
     #[test]
     fn total_force_and_moment_are_preserved() {
         let (mesh, nodes) = fixture(0.1);
-        let t = BeamToLattice::new(&mesh, &nodes, (0..6).collect()).unwrap();
+        let t = BeamToLattice::new(&mesh, &nodes).unwrap();
         let f = PanelForces {
             force: (0..15)
                 .map(|k| Vec3::new(0.1 * k as f64, -0.2, 1.0 + 0.3 * k as f64))
@@ -224,7 +175,7 @@ mod tests {
     #[test]
     fn rigid_translation_moves_every_vertex_equally() {
         let (mesh, nodes) = fixture(0.1);
-        let t = BeamToLattice::new(&mesh, &nodes, (0..6).collect()).unwrap();
+        let t = BeamToLattice::new(&mesh, &nodes).unwrap();
         let shift = Vec3::new(0.01, -0.02, 0.03);
         let u = NodalDisplacements {
             translation: vec![shift; 6],
@@ -237,9 +188,12 @@ mod tests {
     }
 
     #[test]
-    fn rejects_a_link_to_a_missing_node() {
+    fn rejects_a_beam_without_a_node_per_column() {
         let (mesh, nodes) = fixture(0.0);
-        let err = BeamToLattice::new(&mesh, &nodes, vec![0, 1, 2, 3, 4, 9]).unwrap_err();
-        assert!(err.to_string().contains("beam node 9"), "{err}");
+        let err = BeamToLattice::new(&mesh, &nodes[..5]).unwrap_err();
+        assert!(
+            err.to_string().contains("6 mesh columns but 5 beam nodes"),
+            "{err}"
+        );
     }
 }

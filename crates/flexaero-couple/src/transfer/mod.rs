@@ -8,6 +8,7 @@
 
 pub mod beam_to_lattice;
 pub mod rbf;
+pub mod rigid_link;
 
 use flexaero_aero::PanelForces;
 use flexaero_core::Vec3;
@@ -31,7 +32,7 @@ pub trait Transfer {
 /// The transfer scheme of a surface, as a case file chooses it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum TransferKind {
-    /// `"rigid-link"`: every mesh column rigidly linked to one beam node ([`BeamToLattice`]).
+    /// `"rigid-link"`: mesh column j rigidly linked to beam node j ([`BeamToLattice`]).
     RigidLink,
     /// `"rbf"`: Wendland C2 radial basis functions plus a linear polynomial ([`RbfTransfer`]).
     Rbf {
@@ -42,18 +43,15 @@ pub enum TransferKind {
 }
 
 impl TransferKind {
-    /// Builds the transfer of `mesh` to the beam `nodes`; `node_of_column` (the beam node of
-    /// each mesh column) is used by the rigid link only.
+    /// Builds the transfer of `mesh` to the beam `nodes` (the rigid link needs one node per
+    /// mesh column).
     pub fn build(
         &self,
         mesh: &SurfaceMesh,
         nodes: &[Vec3],
-        node_of_column: Vec<usize>,
     ) -> Result<SurfaceTransfer, CoupleError> {
         Ok(match *self {
-            TransferKind::RigidLink => {
-                SurfaceTransfer::RigidLink(BeamToLattice::new(mesh, nodes, node_of_column)?)
-            }
+            TransferKind::RigidLink => SurfaceTransfer::RigidLink(BeamToLattice::new(mesh, nodes)?),
             TransferKind::Rbf { support_radius_m } => {
                 SurfaceTransfer::Rbf(RbfTransfer::new(mesh, nodes, support_radius_m)?)
             }

@@ -812,15 +812,13 @@ mod tests {
         let rbf = TransferKind::Rbf {
             support_radius_m: 2.0,
         }
-        .build(&mesh, &nodes, (0..7).collect())
+        .build(&mesh, &nodes)
         .unwrap();
         assert!(matches!(rbf, SurfaceTransfer::Rbf(_)));
         let direct = RbfTransfer::new(&mesh, &nodes, 2.0).unwrap();
         assert_eq!(rbf.deform(&u), direct.deform(&u));
-        let rigid = TransferKind::RigidLink
-            .build(&mesh, &nodes, (0..7).collect())
-            .unwrap();
-        let direct = BeamToLattice::new(&mesh, &nodes, (0..7).collect()).unwrap();
+        let rigid = TransferKind::RigidLink.build(&mesh, &nodes).unwrap();
+        let direct = BeamToLattice::new(&mesh, &nodes).unwrap();
         assert!(matches!(rigid, SurfaceTransfer::RigidLink(_)));
         assert_eq!(rigid.deform(&u), direct.deform(&u));
     }

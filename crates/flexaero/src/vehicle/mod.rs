@@ -186,18 +186,12 @@ impl Vehicle {
                     }),
                 },
             };
-            let transfer = kind.build(
-                &geometry.mesh,
-                &beam.nodes,
-                (0..geometry.mesh.n_span_nodes).collect(),
-            )?;
+            let transfer = kind.build(&geometry.mesh, &beam.nodes)?;
             if panel {
                 let transfer = match kind {
-                    TransferKind::RigidLink => PanelWingTransfer::rigid_link(
-                        &thick[k],
-                        &beam.nodes,
-                        (0..geometry.mesh.n_span_nodes).collect(),
-                    ),
+                    TransferKind::RigidLink => {
+                        PanelWingTransfer::rigid_link(&thick[k], &beam.nodes)
+                    }
                     TransferKind::Rbf { support_radius_m } => {
                         PanelWingTransfer::rbf(&thick[k], &beam.nodes, support_radius_m)
                     }
