@@ -4,22 +4,23 @@
 //! semi-infinite legs; see [`crate::vlm::lattice`]) with the point-to-vertex vectors P − R and
 //! 1/|P − R| precomputed once per vertex in structure-of-arrays scratch, so each segment costs
 //! one cross product, one dot product and one division, and the loops over a vertex row
-//! vectorise. Where the CPU has AVX-512 (checked at run time), hand-written kernels
-//! (`avx512`) run each segment family of an image as one loop of whole 8-lane vectors over
-//! padded layouts ([`LatticeSurface::core_span_padded`], [`SegmentStrengths`]): the padding
-//! lanes carry zero strength or are discarded, so no scalar remainder loops run, and the
-//! velocity sums stay in vector accumulators. At 1000 panels (100 × 10, symmetric, 2 threads,
-//! load ≈ 1.5–2) this took the bound-midpoint velocities from 4.8–6.9 ms to 2.8–2.9 ms and
-//! the assembly from 4.5–5.6 ms to 3.3 ms. Tried and dropped (no gain measured, the loops
-//! are not limited by the division or by cache-line splits): reciprocal estimate + Newton
-//! instead of the division, stored unit vectors r/|r|, 64-byte aligned scratch, and
-//! r0 · (â − b̂) rewritten as (|a| + |b|)(1 − â · b̂) (also loses accuracy: cancellation).
+//! vectorise. Each kernel has one portable source (`*_generic`, `#[inline(always)]`),
+//! compiled three ways and chosen at run time by [`kernel_build`]: for AVX-512F/VL
+//! (`avx512`), for AVX2 (`avx2`) and for the baseline target. The builds differ only in
+//! vector width: Rust neither contracts a·b + c into a fused multiply-add nor reassociates
+//! sums, so every build performs the same operations in the same order and gives the same
+//! bits, and results do not depend on the CPU. (Hand-written AVX-512 kernels with FMA, a
+//! reciprocal-square-root estimate and a different summation order ran here until they were
+//! replaced for that reason; see docs/benchmarks.md.) Tried and dropped in the portable code
+//! (no gain measured, the loops are not limited by the division or by cache-line splits):
+//! stored unit vectors r/|r|, 64-byte aligned scratch, and r0 · (â − b̂) rewritten as
+//! (|a| + |b|)(1 − â · b̂) (also loses accuracy: cancellation).
 
 use flexaero_core::Vec3;
 use rayon::prelude::*;
 
 use super::biot_savart::{INV_FOUR_PI, TINY};
-use super::lattice::{Lattice, LatticeSurface, padded_len};
+use super::lattice::{Lattice, LatticeSurface};
 
 /// Below this many points the kernels run on the calling thread (the rayon hand-off costs
 /// more than the work).
@@ -44,27 +45,27 @@ impl KernelScratch {
     /// Grows the buffers to fit the largest surface of `lattice` (no-op when they fit).
     pub fn fit(&mut self, lattice: &Lattice) {
         let mut nv = 0;
-        let mut nseg = 0;
+        let mut nspan = 0;
+        let mut nchord = 0;
         let mut nleg = 0;
         for s in &lattice.surfaces {
-            nv = nv.max(padded_len((s.nc + 1) * (s.ns + 1)));
-            nseg = nseg.max(padded_len(s.nc * (s.ns + 1)));
-            nleg = nleg.max(padded_len(s.ns + 1));
+            nv = nv.max((s.nc + 1) * (s.ns + 1));
+            nspan = nspan.max(s.nc * s.ns);
+            nchord = nchord.max(s.nc * (s.ns + 1));
+            nleg = nleg.max(s.ns + 1);
         }
+        let grow = |b: &mut Vec<f64>, len: usize| {
+            if b.len() < len {
+                b.resize(len, 0.0);
+            }
+        };
         for b in [&mut self.rx, &mut self.ry, &mut self.rz, &mut self.ri] {
-            if b.len() < nv {
-                b.resize(nv, 0.0);
-            }
+            grow(b, nv);
         }
-        for b in [&mut self.span, &mut self.chord] {
-            if b.len() < nseg {
-                b.resize(nseg, 0.0);
-            }
-        }
+        grow(&mut self.span, nspan);
+        grow(&mut self.chord, nchord);
         for b in [&mut self.leg, &mut self.tx, &mut self.ty, &mut self.tz] {
-            if b.len() < nleg {
-                b.resize(nleg, 0.0);
-            }
+            grow(b, nleg);
         }
     }
 }
@@ -75,11 +76,6 @@ pub struct SegmentStrengths {
     span: Vec<Vec<f64>>,
     chord: Vec<Vec<f64>>,
     leg: Vec<Vec<f64>>,
-    /// The same in the padded layouts of the vectorised kernels (spanwise at i·(ns+1) + j,
-    /// zero in the unused slot j = ns and in every tail; see [`LatticeSurface`]).
-    span_padded: Vec<Vec<f64>>,
-    chord_padded: Vec<Vec<f64>>,
-    leg_padded: Vec<Vec<f64>>,
 }
 
 impl SegmentStrengths {
@@ -119,32 +115,10 @@ impl SegmentStrengths {
                 lg.push(left - right);
             }
         }
-        self.span_padded.resize_with(n, Vec::new);
-        self.chord_padded.resize_with(n, Vec::new);
-        self.leg_padded.resize_with(n, Vec::new);
-        for (k, s) in lattice.surfaces.iter().enumerate() {
-            let (nc, ns) = (s.nc, s.ns);
-            let sp = &mut self.span_padded[k];
-            sp.clear();
-            for i in 0..nc {
-                sp.extend_from_slice(&self.span[k][i * ns..(i + 1) * ns]);
-                sp.push(0.0);
-            }
-            sp.resize(padded_len(nc * (ns + 1)), 0.0);
-            let ch = &mut self.chord_padded[k];
-            ch.clear();
-            ch.extend_from_slice(&self.chord[k]);
-            ch.resize(padded_len(nc * (ns + 1)), 0.0);
-            let lg = &mut self.leg_padded[k];
-            lg.clear();
-            lg.extend_from_slice(&self.leg[k]);
-            lg.resize(padded_len(ns + 1), 0.0);
-        }
     }
 }
 
-/// Fills r = P − R and 1/|r| for the `nv` vertices of one image (portable build; the
-/// AVX-512 kernels have their own, see `avx512::offsets`).
+/// Fills r = P − R and 1/|r| for the `nv` vertices of one image.
 #[inline(always)]
 fn vertex_offsets(p: Vec3, lattice: &Lattice, offset: usize, nv: usize, s: &mut KernelScratch) {
     let vx = &lattice.vx[offset..offset + nv];
@@ -398,14 +372,28 @@ fn normal_wash_surface(
     }
 }
 
-/// Writes one influence row: a_k,m = n_k · v_m(C_k) for every ring m of every surface.
-/// Dispatches at run time to the AVX-512 build (`avx512::aic_row`, same arithmetic over the
-/// padded segment layouts) where the CPU has AVX-512F/VL and FMA, else to the portable
-/// kernels compiled for AVX2 (`avx2::aic_row`) where it has AVX2, else to the baseline
-/// (SSE2) build of the same code.
+/// Writes one influence row: a_k,m = n_k · v_m(C_k) for every ring m of every surface, with
+/// the widest build of the portable kernel this CPU runs ([`kernel_build`]; every build
+/// gives the same bits).
 pub fn aic_row(lattice: &Lattice, k: usize, s: &mut KernelScratch, row: &mut [f64]) {
-    match kernel_build() {
-        // SAFETY: `kernel_build` returns a build only where the CPU has its features.
+    // SAFETY: `kernel_build` returns a build whose features this CPU has.
+    unsafe { aic_row_in(kernel_build(), lattice, k, s, row) }
+}
+
+/// [`aic_row`] with the given build.
+///
+/// # Safety
+/// The CPU must have the features of `build` ([`KernelBuild::runs_here`]).
+#[inline]
+unsafe fn aic_row_in(
+    build: KernelBuild,
+    lattice: &Lattice,
+    k: usize,
+    s: &mut KernelScratch,
+    row: &mut [f64],
+) {
+    match build {
+        // SAFETY (both arms): the caller guarantees the build's features.
         #[cfg(target_arch = "x86_64")]
         KernelBuild::Avx512 => unsafe { avx512::aic_row(lattice, k, s, row) },
         #[cfg(target_arch = "x86_64")]
@@ -414,34 +402,86 @@ pub fn aic_row(lattice: &Lattice, k: usize, s: &mut KernelScratch, row: &mut [f6
     }
 }
 
-/// The kernel builds, widest first.
+/// The builds of the portable VLM kernels (here and in [`super::solve`]), widest first.
+/// They differ only in the vector instructions the compiler may use, never in the
+/// arithmetic, so they give the same bits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
-enum KernelBuild {
-    /// `avx512`: AVX-512F/VL and FMA.
+pub(super) enum KernelBuild {
+    /// Compiled for AVX-512F/VL (8-lane vectors; module `avx512`).
     Avx512,
-    /// `avx2`: the portable code compiled for AVX2.
+    /// Compiled for AVX2 (4-lane vectors; module `avx2`).
     Avx2,
-    /// The portable code for the baseline target.
+    /// Compiled for the baseline target (x86-64: 2-lane SSE2).
     Baseline,
 }
 
-/// The widest kernel build this CPU runs (the feature checks are cached by the standard
-/// library).
-fn kernel_build() -> KernelBuild {
-    #[cfg(target_arch = "x86_64")]
-    {
-        if std::is_x86_feature_detected!("avx512f")
-            && std::is_x86_feature_detected!("avx512vl")
-            && std::is_x86_feature_detected!("fma")
+impl KernelBuild {
+    /// Whether this CPU has the build's features (the checks are cached by the standard
+    /// library).
+    pub(super) fn runs_here(self) -> bool {
+        #[cfg(target_arch = "x86_64")]
         {
-            return KernelBuild::Avx512;
+            match self {
+                Self::Avx512 => {
+                    std::is_x86_feature_detected!("avx512f")
+                        && std::is_x86_feature_detected!("avx512vl")
+                }
+                Self::Avx2 => std::is_x86_feature_detected!("avx2"),
+                Self::Baseline => true,
+            }
         }
-        if std::is_x86_feature_detected!("avx2") {
-            return KernelBuild::Avx2;
+        #[cfg(not(target_arch = "x86_64"))]
+        {
+            self == Self::Baseline
         }
     }
-    KernelBuild::Baseline
+
+    /// Every build this CPU runs, widest first (the baseline always).
+    #[cfg(test)]
+    pub(super) fn detected() -> Vec<Self> {
+        [Self::Avx512, Self::Avx2, Self::Baseline]
+            .into_iter()
+            .filter(|b| b.runs_here())
+            .collect()
+    }
+}
+
+/// The widest kernel build this CPU runs: the one the dispatchers use.
+pub(super) fn kernel_build() -> KernelBuild {
+    [KernelBuild::Avx512, KernelBuild::Avx2]
+        .into_iter()
+        .find(|b| b.runs_here())
+        .unwrap_or(KernelBuild::Baseline)
+}
+
+/// The builds a kernel-equality test covers: every build this CPU runs. Asserts that the
+/// dispatched build is among them and reports which ran (`family` names the kernels).
+#[cfg(test)]
+pub(super) fn builds_under_test(family: &str) -> Vec<KernelBuild> {
+    let builds = KernelBuild::detected();
+    let dispatched = kernel_build();
+    assert!(builds.contains(&KernelBuild::Baseline));
+    assert!(
+        builds.contains(&dispatched),
+        "{family}: dispatched build {dispatched:?} not among the tested {builds:?}"
+    );
+    eprintln!("{family}: builds tested {builds:?}, dispatched {dispatched:?}");
+    builds
+}
+
+/// Asserts that `got` and `want` are the same f64 values bit for bit (so also the same
+/// zeros' signs and NaNs), naming the first entry that differs.
+#[cfg(test)]
+#[track_caller]
+pub(super) fn assert_same_bits(got: &[f64], want: &[f64], what: &str) {
+    assert_eq!(got.len(), want.len(), "{what}: lengths");
+    if let Some(i) = (0..got.len()).find(|&i| got[i].to_bits() != want[i].to_bits()) {
+        panic!(
+            "{what}: entry {i} is {:e}, the portable code gives {:e}",
+            got[i], want[i]
+        );
+    }
 }
 
 #[inline(always)]
@@ -511,8 +551,25 @@ pub fn induced_velocity(
     g: &SegmentStrengths,
     s: &mut KernelScratch,
 ) -> Vec3 {
-    match kernel_build() {
-        // SAFETY: `kernel_build` returns a build only where the CPU has its features.
+    // SAFETY: `kernel_build` returns a build whose features this CPU has.
+    unsafe { induced_velocity_in(kernel_build(), p, own, lattice, g, s) }
+}
+
+/// [`induced_velocity`] with the given build.
+///
+/// # Safety
+/// The CPU must have the features of `build` ([`KernelBuild::runs_here`]).
+#[inline]
+unsafe fn induced_velocity_in(
+    build: KernelBuild,
+    p: Vec3,
+    own: Option<OwnSegment>,
+    lattice: &Lattice,
+    g: &SegmentStrengths,
+    s: &mut KernelScratch,
+) -> Vec3 {
+    match build {
+        // SAFETY (both arms): the caller guarantees the build's features.
         #[cfg(target_arch = "x86_64")]
         KernelBuild::Avx512 => unsafe { avx512::induced_velocity(p, own, lattice, g, s) },
         #[cfg(target_arch = "x86_64")]
@@ -632,9 +689,9 @@ pub fn bound_velocities_into(
 }
 
 /// The portable kernels compiled with AVX2 enabled (4-lane vectors for the loops the compiler
-/// vectorises; the baseline x86-64 target has only 2-lane SSE2), for CPUs without AVX-512.
-/// The arithmetic is the portable code's, operation for operation (no reassociation), so the
-/// results are the same bits.
+/// vectorises; the baseline x86-64 target has only 2-lane SSE2). The arithmetic is the
+/// portable code's, operation for operation (no reassociation), so the results are the
+/// same bits.
 #[cfg(target_arch = "x86_64")]
 mod avx2 {
     use flexaero_core::Vec3;
@@ -661,364 +718,33 @@ mod avx2 {
     }
 }
 
-/// AVX-512 builds of the row and velocity kernels over the padded segment layouts
-/// ([`LatticeSurface::core_span_padded`]): every segment family of an image is one loop of
-/// whole 8-lane vectors (the padding lanes carry zero strength or are discarded), so no
-/// scalar remainder loops run; the velocity sums stay in vector accumulators.
+/// The portable kernels compiled with AVX-512F/VL enabled (8-lane vectors), as [`avx2`]:
+/// the same operations in the same order, so the same bits. (AVX-512F implies FMA, but the
+/// compiler fuses a·b + c only where the source asks for it, as `f64::mul_add` does; the
+/// kernels do not.)
 #[cfg(target_arch = "x86_64")]
 mod avx512 {
-    use std::arch::x86_64::*;
-
     use flexaero_core::Vec3;
 
-    use super::{INV_FOUR_PI, KernelScratch, OwnSegment, SegmentStrengths, TINY};
-    use crate::vlm::lattice::{Lattice, LatticeSurface};
+    use super::{KernelScratch, OwnSegment, SegmentStrengths};
+    use crate::vlm::lattice::Lattice;
 
-    /// Raw views of the point-to-vertex scratch (r_x, r_y, r_z, 1/|r|).
-    #[derive(Clone, Copy)]
-    struct Offsets {
-        x: *const f64,
-        y: *const f64,
-        z: *const f64,
-        i: *const f64,
+    /// [`super::aic_row_generic`] with AVX-512F/VL.
+    #[target_feature(enable = "avx512f,avx512vl")]
+    pub fn aic_row(lattice: &Lattice, k: usize, s: &mut KernelScratch, row: &mut [f64]) {
+        super::aic_row_generic(lattice, k, s, row)
     }
 
-    /// Loop lengths of one surface: padded segment count, padded leg count, vertex count.
-    fn lengths(surf: &LatticeSurface) -> (usize, usize, usize) {
-        let nn = surf.ns + 1;
-        (
-            (surf.nc * nn).div_ceil(8) * 8,
-            nn.div_ceil(8) * 8,
-            (surf.nc + 1) * nn,
-        )
-    }
-
-    /// Checks every buffer the unchecked loops of `surf` touch (cheap, once per image).
-    fn check(surf: &LatticeSurface, s: &KernelScratch) {
-        let (len, nlen, nv) = lengths(surf);
-        let nn = surf.ns + 1;
-        let nvp = nv.div_ceil(8) * 8;
-        assert!(
-            s.rx.len() >= nvp.max(len + nn) && s.ri.len() >= nvp.max(len + nn),
-            "kernel scratch not fitted"
-        );
-        assert!(s.ry.len() == s.rx.len() && s.rz.len() == s.rx.len() && s.ri.len() == s.rx.len());
-        assert!(s.span.len() >= len && s.chord.len() >= len && s.leg.len() >= nlen);
-        assert!(surf.core_span_padded.len() >= len && surf.core_chord_padded.len() >= len);
-        assert!(surf.core_leg_padded.len() >= nlen && s.rx.len() >= surf.nc * nn + nlen);
-    }
-
-    /// r = P − R and 1/|r| (14-bit estimate and two Newton–Raphson steps
-    /// y ← y (3 − x y²)/2, relative error ≈ 1e-16) for the `nv` vertices from `offset`; the
-    /// last vector is loaded masked and stored whole into the scratch padding.
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    fn offsets(p: Vec3, lattice: &Lattice, offset: usize, nv: usize, s: &mut KernelScratch) {
-        assert!(offset + nv <= lattice.vx.len() && lattice.vy.len() == lattice.vx.len());
-        assert!(lattice.vz.len() == lattice.vx.len() && s.rx.len() >= nv.div_ceil(8) * 8);
-        let (px, py, pz) = (
-            _mm512_set1_pd(p.x),
-            _mm512_set1_pd(p.y),
-            _mm512_set1_pd(p.z),
-        );
-        let (half, three_halves, floor) = (
-            _mm512_set1_pd(0.5),
-            _mm512_set1_pd(1.5),
-            _mm512_set1_pd(1e-300),
-        );
-        let mut q = 0;
-        while q < nv {
-            let rem = nv - q;
-            let mask: __mmask8 = if rem >= 8 { 0xff } else { (1u8 << rem) - 1 };
-            // SAFETY: lanes q..q+8 are masked to the lattice arrays' length (asserted) and
-            // the scratch holds whole vectors up to nv rounded up (asserted).
-            unsafe {
-                let x = _mm512_sub_pd(
-                    px,
-                    _mm512_maskz_loadu_pd(mask, lattice.vx.as_ptr().add(offset + q)),
-                );
-                let y = _mm512_sub_pd(
-                    py,
-                    _mm512_maskz_loadu_pd(mask, lattice.vy.as_ptr().add(offset + q)),
-                );
-                let z = _mm512_sub_pd(
-                    pz,
-                    _mm512_maskz_loadu_pd(mask, lattice.vz.as_ptr().add(offset + q)),
-                );
-                let r2 = _mm512_max_pd(
-                    _mm512_fmadd_pd(x, x, _mm512_fmadd_pd(y, y, _mm512_mul_pd(z, z))),
-                    floor,
-                );
-                let mut inv = _mm512_rsqrt14_pd(r2);
-                let hx = _mm512_mul_pd(half, r2);
-                for _ in 0..2 {
-                    let t = _mm512_mul_pd(hx, _mm512_mul_pd(inv, inv));
-                    inv = _mm512_mul_pd(inv, _mm512_sub_pd(three_halves, t));
-                }
-                _mm512_storeu_pd(s.rx.as_mut_ptr().add(q), x);
-                _mm512_storeu_pd(s.ry.as_mut_ptr().add(q), y);
-                _mm512_storeu_pd(s.rz.as_mut_ptr().add(q), z);
-                _mm512_storeu_pd(s.ri.as_mut_ptr().add(q), inv);
-            }
-            q += 8;
-        }
-    }
-
-    /// Cross product c = a × b, |c|² and the Biot–Savart factor r0 · (a/|a| − b/|b|),
-    /// r0 = a − b, of the segments `a[q] → a[q] + stride` (see [`super::segment_term`]).
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    #[inline]
-    unsafe fn segment(r: Offsets, a: usize, stride: usize) -> [__m512d; 5] {
-        let b = a + stride;
-        // SAFETY: the caller guarantees b + 8 ≤ scratch length.
-        unsafe {
-            let (ax, ay, az, ai) = (
-                _mm512_loadu_pd(r.x.add(a)),
-                _mm512_loadu_pd(r.y.add(a)),
-                _mm512_loadu_pd(r.z.add(a)),
-                _mm512_loadu_pd(r.i.add(a)),
-            );
-            let (bx, by, bz, bi) = (
-                _mm512_loadu_pd(r.x.add(b)),
-                _mm512_loadu_pd(r.y.add(b)),
-                _mm512_loadu_pd(r.z.add(b)),
-                _mm512_loadu_pd(r.i.add(b)),
-            );
-            let cx = _mm512_fmsub_pd(ay, bz, _mm512_mul_pd(az, by));
-            let cy = _mm512_fmsub_pd(az, bx, _mm512_mul_pd(ax, bz));
-            let cz = _mm512_fmsub_pd(ax, by, _mm512_mul_pd(ay, bx));
-            let c2 = _mm512_fmadd_pd(cx, cx, _mm512_fmadd_pd(cy, cy, _mm512_mul_pd(cz, cz)));
-            let ux = _mm512_fmsub_pd(ax, ai, _mm512_mul_pd(bx, bi));
-            let uy = _mm512_fmsub_pd(ay, ai, _mm512_mul_pd(by, bi));
-            let uz = _mm512_fmsub_pd(az, ai, _mm512_mul_pd(bz, bi));
-            let d = _mm512_fmadd_pd(
-                _mm512_sub_pd(ax, bx),
-                ux,
-                _mm512_fmadd_pd(
-                    _mm512_sub_pd(ay, by),
-                    uy,
-                    _mm512_mul_pd(_mm512_sub_pd(az, bz), uz),
-                ),
-            );
-            [cx, cy, cz, c2, d]
-        }
-    }
-
-    /// Cross product c = d × r, |c|² and (1 + d · r/|r|) of the semi-infinite legs from the
-    /// vertices a.. along `d` (see [`super::leg_velocity`]).
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    #[inline]
-    unsafe fn leg(r: Offsets, a: usize, d: (__m512d, __m512d, __m512d)) -> [__m512d; 5] {
-        // SAFETY: the caller guarantees a + 8 ≤ scratch length.
-        unsafe {
-            let (rx, ry, rz, ri) = (
-                _mm512_loadu_pd(r.x.add(a)),
-                _mm512_loadu_pd(r.y.add(a)),
-                _mm512_loadu_pd(r.z.add(a)),
-                _mm512_loadu_pd(r.i.add(a)),
-            );
-            let (dx, dy, dz) = d;
-            let cx = _mm512_fmsub_pd(dy, rz, _mm512_mul_pd(dz, ry));
-            let cy = _mm512_fmsub_pd(dz, rx, _mm512_mul_pd(dx, rz));
-            let cz = _mm512_fmsub_pd(dx, ry, _mm512_mul_pd(dy, rx));
-            let c2 = _mm512_fmadd_pd(cx, cx, _mm512_fmadd_pd(cy, cy, _mm512_mul_pd(cz, cz)));
-            let dr = _mm512_fmadd_pd(dx, rx, _mm512_fmadd_pd(dy, ry, _mm512_mul_pd(dz, rz)));
-            let f = _mm512_fmadd_pd(dr, ri, _mm512_set1_pd(1.0));
-            [cx, cy, cz, c2, f]
-        }
-    }
-
-    fn offsets_view(s: &KernelScratch) -> Offsets {
-        Offsets {
-            x: s.rx.as_ptr(),
-            y: s.ry.as_ptr(),
-            z: s.rz.as_ptr(),
-            i: s.ri.as_ptr(),
-        }
-    }
-
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    #[inline]
-    fn splat(v: Vec3) -> (__m512d, __m512d, __m512d) {
-        (
-            _mm512_set1_pd(v.x),
-            _mm512_set1_pd(v.y),
-            _mm512_set1_pd(v.z),
-        )
-    }
-
-    /// One influence row; see [`super::aic_row`].
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    pub(super) fn aic_row(lattice: &Lattice, k: usize, s: &mut KernelScratch, row: &mut [f64]) {
-        let p = lattice.collocation[k];
-        let n = lattice.normal_eff[k];
-        let tiny = _mm512_set1_pd(TINY);
-        let wake = splat(lattice.wake_dir);
-        for surf in &lattice.surfaces {
-            let (nc, ns) = (surf.nc, surf.ns);
-            let nn = ns + 1;
-            let (len, nlen, nv) = lengths(surf);
-            check(surf, s);
-            s.span[..len].fill(0.0);
-            s.chord[..len].fill(0.0);
-            s.leg[..nlen].fill(0.0);
-            for image in &surf.images {
-                offsets(p, lattice, image.vertex_offset, nv, s);
-                let r = offsets_view(s);
-                let (nx, ny, nz) = splat(n * image.sign);
-                let (span, chord, leg_out) = (
-                    s.span.as_mut_ptr(),
-                    s.chord.as_mut_ptr(),
-                    s.leg.as_mut_ptr(),
-                );
-                let (cs, cc, cl) = (
-                    surf.core_span_padded.as_ptr(),
-                    surf.core_chord_padded.as_ptr(),
-                    surf.core_leg_padded.as_ptr(),
-                );
-                let mut q = 0;
-                // SAFETY: every index below is < len + nn or < len (checked in `check`).
-                unsafe {
-                    while q < len {
-                        for (stride, core, out) in [(1, cs, span), (nn, cc, chord)] {
-                            let [cx, cy, cz, c2, d] = segment(r, q, stride);
-                            let nd = _mm512_mul_pd(
-                                _mm512_fmadd_pd(
-                                    nx,
-                                    cx,
-                                    _mm512_fmadd_pd(ny, cy, _mm512_mul_pd(nz, cz)),
-                                ),
-                                d,
-                            );
-                            let den = _mm512_add_pd(
-                                c2,
-                                _mm512_add_pd(_mm512_loadu_pd(core.add(q)), tiny),
-                            );
-                            let o = _mm512_loadu_pd(out.add(q));
-                            _mm512_storeu_pd(out.add(q), _mm512_add_pd(o, _mm512_div_pd(nd, den)));
-                        }
-                        q += 8;
-                    }
-                    let mut q = 0;
-                    while q < nlen {
-                        let [cx, cy, cz, c2, f] = leg(r, nc * nn + q, wake);
-                        let nf = _mm512_mul_pd(
-                            _mm512_fmadd_pd(nx, cx, _mm512_fmadd_pd(ny, cy, _mm512_mul_pd(nz, cz))),
-                            f,
-                        );
-                        let den =
-                            _mm512_add_pd(c2, _mm512_add_pd(_mm512_loadu_pd(cl.add(q)), tiny));
-                        let o = _mm512_loadu_pd(leg_out.add(q));
-                        _mm512_storeu_pd(leg_out.add(q), _mm512_add_pd(o, _mm512_div_pd(nf, den)));
-                        q += 8;
-                    }
-                }
-            }
-            // Ring combination: front span − back span (or legs) + right chord − left chord.
-            let row = &mut row[surf.panel_offset..surf.panel_offset + nc * ns];
-            for i in 0..nc {
-                let out = &mut row[i * ns..(i + 1) * ns];
-                let sp = &s.span[i * nn..i * nn + ns];
-                let ch = &s.chord[i * nn..(i + 1) * nn];
-                let back = if i + 1 < nc {
-                    &s.span[(i + 1) * nn..(i + 1) * nn + nn]
-                } else {
-                    &s.leg[..nn]
-                };
-                if i + 1 < nc {
-                    for j in 0..ns {
-                        out[j] = INV_FOUR_PI * (sp[j] - back[j] + ch[j + 1] - ch[j]);
-                    }
-                } else {
-                    for j in 0..ns {
-                        out[j] = INV_FOUR_PI * (sp[j] + back[j + 1] - back[j] + ch[j + 1] - ch[j]);
-                    }
-                }
-            }
-        }
-    }
-
-    /// Physical induced velocity at `p`; see [`super::induced_velocity`].
-    #[target_feature(enable = "avx2,fma,avx512f,avx512vl")]
-    pub(super) fn induced_velocity(
+    /// [`super::induced_velocity_generic`] with AVX-512F/VL.
+    #[target_feature(enable = "avx512f,avx512vl")]
+    pub fn induced_velocity(
         p: Vec3,
         own: Option<OwnSegment>,
         lattice: &Lattice,
         g: &SegmentStrengths,
         s: &mut KernelScratch,
     ) -> Vec3 {
-        let tiny = _mm512_set1_pd(TINY);
-        let zero = _mm512_setzero_pd();
-        let wake = splat(lattice.wake_dir);
-        let (mut vx, mut vy, mut vz) = (zero, zero, zero);
-        for (k, surf) in lattice.surfaces.iter().enumerate() {
-            let (nc, ns) = (surf.nc, surf.ns);
-            let nn = ns + 1;
-            let (len, nlen, nv) = lengths(surf);
-            check(surf, s);
-            let (gs, gc, gl) = (&g.span_padded[k], &g.chord_padded[k], &g.leg_padded[k]);
-            assert!(gs.len() >= len && gc.len() >= len && gl.len() >= nlen);
-            for (m, image) in surf.images.iter().enumerate() {
-                offsets(p, lattice, image.vertex_offset, nv, s);
-                let r = offsets_view(s);
-                let skip = match own {
-                    Some(o) if o.surface == k && m == 0 => (o.segment / ns) * nn + o.segment % ns,
-                    _ => usize::MAX,
-                };
-                let (cs, cc, cl) = (
-                    surf.core_span_padded.as_ptr(),
-                    surf.core_chord_padded.as_ptr(),
-                    surf.core_leg_padded.as_ptr(),
-                );
-                let (mut ax, mut ay, mut az) = (zero, zero, zero);
-                // SAFETY: every index below is < len + nn or < len (checked above).
-                unsafe {
-                    let mut q = 0;
-                    while q < len {
-                        for (stride, core, gp) in [(1, cs, gs.as_ptr()), (nn, cc, gc.as_ptr())] {
-                            let [cx, cy, cz, c2, d] = segment(r, q, stride);
-                            let mut gq = _mm512_loadu_pd(gp.add(q));
-                            if stride == 1 && skip.wrapping_sub(q) < 8 {
-                                // The point's own segment: exactly zero on its line.
-                                gq = _mm512_mask_mov_pd(gq, 1u8 << (skip - q), zero);
-                            }
-                            let den = _mm512_add_pd(
-                                c2,
-                                _mm512_add_pd(_mm512_loadu_pd(core.add(q)), tiny),
-                            );
-                            let f = _mm512_div_pd(_mm512_mul_pd(gq, d), den);
-                            ax = _mm512_fmadd_pd(f, cx, ax);
-                            ay = _mm512_fmadd_pd(f, cy, ay);
-                            az = _mm512_fmadd_pd(f, cz, az);
-                        }
-                        q += 8;
-                    }
-                    let mut q = 0;
-                    while q < nlen {
-                        let [cx, cy, cz, c2, f] = leg(r, nc * nn + q, wake);
-                        let den =
-                            _mm512_add_pd(c2, _mm512_add_pd(_mm512_loadu_pd(cl.add(q)), tiny));
-                        let f = _mm512_div_pd(
-                            _mm512_mul_pd(_mm512_loadu_pd(gl.as_ptr().add(q)), f),
-                            den,
-                        );
-                        ax = _mm512_fmadd_pd(f, cx, ax);
-                        ay = _mm512_fmadd_pd(f, cy, ay);
-                        az = _mm512_fmadd_pd(f, cz, az);
-                        q += 8;
-                    }
-                }
-                let sign = _mm512_set1_pd(image.sign);
-                vx = _mm512_fmadd_pd(sign, ax, vx);
-                vy = _mm512_fmadd_pd(sign, ay, vy);
-                vz = _mm512_fmadd_pd(sign, az, vz);
-            }
-        }
-        let v = Vec3::new(
-            _mm512_reduce_add_pd(vx),
-            _mm512_reduce_add_pd(vy),
-            _mm512_reduce_add_pd(vz),
-        ) * INV_FOUR_PI;
-        Vec3::new(v.x / lattice.beta, v.y, v.z)
+        super::induced_velocity_generic(p, own, lattice, g, s)
     }
 }
 
@@ -1028,9 +754,9 @@ mod tests {
     use crate::samples::{Spacing, WingSpec};
     use crate::{FreeStream, VlmSettings};
 
-    /// A symmetric cambered, swept, cosine-spaced wing (100 × 4 panels) and a smaller
-    /// non-symmetric fin of a different size (so the shared scratch holds stale data of the
-    /// larger surface in the smaller one's padding), at M = 0.5.
+    /// A symmetric cambered, swept, cosine-spaced wing (100 × 4 panels, mirror image) and a
+    /// smaller non-symmetric fin of a different size (so the shared scratch holds stale data
+    /// of the larger surface beyond the smaller one's length), at M = 0.5: 415 panels.
     fn lattice(core_radius: f64) -> Lattice {
         let mut w = WingSpec::rectangular(8.0, 100, 4);
         w.span_spacing = Spacing::Cosine;
@@ -1061,93 +787,98 @@ mod tests {
         g
     }
 
-    /// The AVX-512 kernels reproduce the portable ones (same formulas, different summation
-    /// order, Newton-refined 1/|r| estimate instead of 1/√): every influence row to 1e-13 of
-    /// its largest entry (default core), and every bound-midpoint velocity (own segment
-    /// skipped) to 1e-13 of the largest one, i.e. round-off of sums over ~1000 terms. The
-    /// velocity check uses ε = 1e-4: with the default ε = 1e-7 the bound-midpoint velocities
-    /// of the two builds differ by up to ~1e-8 relative, an amplification of the last-bit
-    /// difference of the two 1/|r| evaluations by terms conditioned by 1/δ² (both builds
-    /// are equally valid; the production AVX-512 build is unchanged in that respect).
+    /// The surface and spanwise segment that global panel `k`'s bound midpoint lies on.
+    fn owner(l: &Lattice, k: usize) -> OwnSegment {
+        let surface = l
+            .surfaces
+            .iter()
+            .rposition(|s| s.panel_offset <= k)
+            .unwrap();
+        OwnSegment {
+            surface,
+            segment: k - l.surfaces[surface].panel_offset,
+        }
+    }
+
+    /// Every build of the influence-row kernel this CPU runs (the baseline always, AVX2 and
+    /// AVX-512F/VL where detected) gives the portable code's rows to the bit on a lattice with
+    /// two surfaces of different sizes, one of them mirrored, and the dispatched build is
+    /// among those tested. On a CPU without AVX-512 the AVX-512 build is not in the list and
+    /// does not run here; that is not a skip: it is the same portable source compiled for
+    /// wider vectors (Rust neither contracts nor reassociates), and CI machines with
+    /// AVX-512 run this test on it.
     #[test]
-    fn avx512_kernels_match_portable() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if kernel_build() != KernelBuild::Avx512 {
-                return;
-            }
-            let l = lattice(1e-7);
-            let n = l.n_panels;
-            let mut s = KernelScratch::default();
-            s.fit(&l);
-            let (mut fast, mut slow) = (vec![0.0; n], vec![0.0; n]);
-            for k in 0..n {
-                // SAFETY: the CPU features were detected above.
-                unsafe { avx512::aic_row(&l, k, &mut s, &mut fast) };
-                aic_row_generic(&l, k, &mut s, &mut slow);
-                let scale = slow.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-                for (a, b) in fast.iter().zip(&slow) {
-                    assert!((a - b).abs() <= 1e-13 * scale, "row {k}: {a} vs {b}");
-                }
-            }
-            let l = lattice(1e-4);
-            s.fit(&l);
-            let g = test_strengths(&l);
-            let owner = |k: usize| {
-                let surface = l
-                    .surfaces
-                    .iter()
-                    .rposition(|s| s.panel_offset <= k)
-                    .unwrap();
-                OwnSegment {
-                    surface,
-                    segment: k - l.surfaces[surface].panel_offset,
-                }
-            };
-            let mut vmax = 0.0f64;
-            let mut pairs = Vec::new();
-            for k in 0..n {
-                let p = l.bound_mid_stretched[k];
-                // SAFETY: the CPU features were detected above.
-                let a = unsafe { avx512::induced_velocity(p, Some(owner(k)), &l, &g, &mut s) };
-                let b = induced_velocity_generic(p, Some(owner(k)), &l, &g, &mut s);
-                vmax = vmax.max(b.norm());
-                pairs.push((a, b));
-            }
-            for (k, (a, b)) in pairs.iter().enumerate() {
-                assert!((a - b).norm() <= 1e-13 * vmax, "point {k}: {a:?} vs {b:?}");
+    fn influence_rows_of_every_build_equal_portable_bit_for_bit() {
+        let builds = builds_under_test("influence rows");
+        let l = lattice(1e-7);
+        let n = l.n_panels;
+        let mut s = KernelScratch::default();
+        s.fit(&l);
+        let (mut got, mut want) = (vec![0.0; n], vec![0.0; n]);
+        for k in 0..n {
+            aic_row_generic(&l, k, &mut s, &mut want);
+            for &build in &builds {
+                // SAFETY: `builds_under_test` lists only builds this CPU runs.
+                unsafe { aic_row_in(build, &l, k, &mut s, &mut got) };
+                assert_same_bits(&got, &want, &format!("{build:?}, row {k}"));
             }
         }
     }
 
-    /// The AVX2 build is the portable code with wider vectors and the same operations in the
-    /// same order: every influence row and every bound-midpoint velocity equal to the bit.
+    /// Every build of the induced-velocity kernel this CPU runs gives the portable code's
+    /// velocities to the bit, at the bound midpoints (own segment skipped) and at the
+    /// collocation points (nothing skipped), and the dispatched build is among those tested.
+    /// On a CPU without AVX-512 the AVX-512 build is not in the list; that is not a skip, for
+    /// the reason given at [`influence_rows_of_every_build_equal_portable_bit_for_bit`].
     #[test]
-    fn avx2_kernels_equal_portable_bit_for_bit() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if !std::is_x86_feature_detected!("avx2") {
-                return;
+    fn induced_velocities_of_every_build_equal_portable_bit_for_bit() {
+        let builds = builds_under_test("induced velocities");
+        let l = lattice(1e-7);
+        let mut s = KernelScratch::default();
+        s.fit(&l);
+        let g = test_strengths(&l);
+        for k in 0..l.n_panels {
+            let points = [
+                (l.bound_mid_stretched[k], Some(owner(&l, k))),
+                (l.collocation[k], None),
+            ];
+            for (p, own) in points {
+                let want = induced_velocity_generic(p, own, &l, &g, &mut s);
+                for &build in &builds {
+                    // SAFETY: `builds_under_test` lists only builds this CPU runs.
+                    let got = unsafe { induced_velocity_in(build, p, own, &l, &g, &mut s) };
+                    let what = format!("{build:?}, point {k}, {own:?}");
+                    assert_same_bits(got.as_slice(), want.as_slice(), &what);
+                }
             }
-            let l = lattice(1e-7);
-            let n = l.n_panels;
-            let mut s = KernelScratch::default();
-            s.fit(&l);
-            let (mut wide, mut base) = (vec![0.0; n], vec![0.0; n]);
-            for k in 0..n {
-                // SAFETY: the CPU has AVX2 (checked above).
-                unsafe { avx2::aic_row(&l, k, &mut s, &mut wide) };
-                aic_row_generic(&l, k, &mut s, &mut base);
-                assert_eq!(wide, base, "row {k}");
-            }
-            let g = test_strengths(&l);
-            for k in 0..n {
-                let p = l.bound_mid_stretched[k];
-                // SAFETY: the CPU has AVX2 (checked above).
-                let a = unsafe { avx2::induced_velocity(p, None, &l, &g, &mut s) };
-                let b = induced_velocity_generic(p, None, &l, &g, &mut s);
-                assert_eq!((a.x, a.y, a.z), (b.x, b.y, b.z), "point {k}");
-            }
+        }
+    }
+
+    /// The dispatchers give the portable code's bits: the parallel assembly (every row
+    /// through [`aic_row`]) and the parallel bound-midpoint velocities (through
+    /// [`induced_velocity`]) on the two-surface lattice with a mirror image.
+    #[test]
+    fn dispatched_kernels_equal_portable_bit_for_bit() {
+        eprintln!("dispatched build {:?}", kernel_build());
+        let l = lattice(1e-7);
+        let n = l.n_panels;
+        assert!(n >= SEQUENTIAL_BELOW, "the parallel paths are tested");
+        let mut scratch = vec![KernelScratch::default(); 3];
+        let mut aic = vec![0.0; n * n];
+        assemble_aic_into(&mut aic, &l, &mut scratch);
+        let s = &mut scratch[0];
+        let mut want = vec![0.0; n];
+        for (k, row) in aic.chunks(n).enumerate() {
+            aic_row_generic(&l, k, s, &mut want);
+            assert_same_bits(row, &want, &format!("row {k}"));
+        }
+        let g = test_strengths(&l);
+        let mut v = vec![Vec3::zeros(); n];
+        bound_velocities_into(&mut v, &l, &g, &mut scratch);
+        for (k, v) in v.iter().enumerate() {
+            let p = l.bound_mid_stretched[k];
+            let want = induced_velocity_generic(p, Some(owner(&l, k)), &l, &g, &mut scratch[0]);
+            assert_same_bits(v.as_slice(), want.as_slice(), &format!("point {k}"));
         }
     }
 }

@@ -48,21 +48,6 @@ pub struct LatticeSurface {
     pub core_leg: Vec<f64>,
     /// Physical ring vertices R(i, j), index i·(ns+1) + j.
     pub ring_vertices: Vec<Vec3>,
-    /// Core terms in the padded layouts of the vectorised kernels: spanwise segments at
-    /// index i·(ns+1) + j (the unused slot j = ns and the tail hold 1), chordwise and legs
-    /// as above with a tail of ones up to [`padded_len`]; a finite positive core keeps the
-    /// discarded padding lanes finite.
-    pub core_span_padded: Vec<f64>,
-    /// See `core_span_padded`.
-    pub core_chord_padded: Vec<f64>,
-    /// See `core_span_padded`.
-    pub core_leg_padded: Vec<f64>,
-}
-
-/// `len` rounded up to whole 8-lane vectors plus one spare vector (the padded length of the
-/// vectorised segment loops).
-pub fn padded_len(len: usize) -> usize {
-    len.div_ceil(8) * 8 + 8
 }
 
 /// The assembled lattice of all surfaces.
@@ -241,19 +226,6 @@ impl Lattice {
                 let width = left.max(right);
                 surf.core_leg.push(eps2 * width * width);
             }
-            surf.core_span_padded.clear();
-            for i in 0..nc {
-                surf.core_span_padded
-                    .extend_from_slice(&surf.core_span[i * ns..(i + 1) * ns]);
-                surf.core_span_padded.push(1.0);
-            }
-            surf.core_span_padded.resize(padded_len(nc * nn), 1.0);
-            surf.core_chord_padded.clear();
-            surf.core_chord_padded.extend_from_slice(&surf.core_chord);
-            surf.core_chord_padded.resize(padded_len(nc * nn), 1.0);
-            surf.core_leg_padded.clear();
-            surf.core_leg_padded.extend_from_slice(&surf.core_leg);
-            surf.core_leg_padded.resize(padded_len(nn), 1.0);
             // Images.
             surf.images.clear();
             let n_images = if mesh.symmetric { 2 } else { 1 };
