@@ -30,6 +30,8 @@ use faer::perm::PermRef;
 use faer::{MatMut, Par};
 use rayon::prelude::*;
 
+use super::aic::{KernelBuild, kernel_build};
+
 /// Largest system solved by a fresh dense LU on a first call.
 pub const DENSE_LIMIT: usize = 400;
 /// Krylov subspace dimension before a restart.
@@ -78,15 +80,28 @@ struct DenseBlock {
 }
 
 impl DenseBlock {
-    /// LU with partial pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1),
-    /// in the AVX2 build where the CPU has it ([`avx2`]).
+    /// LU with partial pivoting (Golub & Van Loan, *Matrix Computations*, 4th ed., Alg. 3.4.1)
+    /// of the rows and columns `idx` of the row-major n × n matrix `a`, with the widest build
+    /// this CPU runs ([`kernel_build`]; every build gives the same bits).
     fn factor(&mut self, a: &[f64], n: usize) {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { avx2::factor(self, a, n) };
+        // SAFETY: `kernel_build` returns a build whose features this CPU has.
+        unsafe { self.factor_in(kernel_build(), a, n) }
+    }
+
+    /// [`Self::factor`] with the given build.
+    ///
+    /// # Safety
+    /// The CPU must have the features of `build` ([`KernelBuild::runs_here`]).
+    #[inline]
+    unsafe fn factor_in(&mut self, build: KernelBuild, a: &[f64], n: usize) {
+        match build {
+            // SAFETY (both arms): the caller guarantees the build's features.
+            #[cfg(target_arch = "x86_64")]
+            KernelBuild::Avx512 => unsafe { avx512::factor(self, a, n) },
+            #[cfg(target_arch = "x86_64")]
+            KernelBuild::Avx2 => unsafe { avx2::factor(self, a, n) },
+            _ => self.factor_generic(a, n),
         }
-        self.factor_generic(a, n)
     }
 
     #[inline(always)]
@@ -136,14 +151,26 @@ impl DenseBlock {
     }
 
     /// x ← (LU)⁻¹ P x; the row dot products use [`dot`]'s independent accumulators (a
-    /// single running sum would serialise on the FMA latency). AVX2 build where available.
+    /// single running sum would serialise on the add latency). Widest build this CPU runs.
     fn solve_in_place(&self, x: &mut [f64]) {
-        #[cfg(target_arch = "x86_64")]
-        if std::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2 (checked just above).
-            return unsafe { avx2::solve_in_place(self, x) };
+        // SAFETY: `kernel_build` returns a build whose features this CPU has.
+        unsafe { self.solve_in_place_in(kernel_build(), x) }
+    }
+
+    /// [`Self::solve_in_place`] with the given build.
+    ///
+    /// # Safety
+    /// The CPU must have the features of `build` ([`KernelBuild::runs_here`]).
+    #[inline]
+    unsafe fn solve_in_place_in(&self, build: KernelBuild, x: &mut [f64]) {
+        match build {
+            // SAFETY (both arms): the caller guarantees the build's features.
+            #[cfg(target_arch = "x86_64")]
+            KernelBuild::Avx512 => unsafe { avx512::solve_in_place(self, x) },
+            #[cfg(target_arch = "x86_64")]
+            KernelBuild::Avx2 => unsafe { avx2::solve_in_place(self, x) },
+            _ => self.solve_in_place_generic(x),
         }
-        self.solve_in_place_generic(x)
     }
 
     #[inline(always)]
@@ -256,15 +283,27 @@ fn matvec(a: &[f64], x: &[f64], y: &mut [f64]) {
         .for_each(|(c, yc)| matvec_rows(a, x, yc, c * chunk));
 }
 
-/// y_r = A_(first + r) · x for the rows of `y` (A row-major with x.len() columns); AVX2 build
-/// where available.
+/// y_r = A_(first + r) · x for the rows of `y` (A row-major with x.len() columns), with the
+/// widest build this CPU runs.
 fn matvec_rows(a: &[f64], x: &[f64], y: &mut [f64], first: usize) {
-    #[cfg(target_arch = "x86_64")]
-    if std::is_x86_feature_detected!("avx2") {
-        // SAFETY: the CPU supports AVX2 (checked just above).
-        return unsafe { avx2::matvec_rows(a, x, y, first) };
+    // SAFETY: `kernel_build` returns a build whose features this CPU has.
+    unsafe { matvec_rows_in(kernel_build(), a, x, y, first) }
+}
+
+/// [`matvec_rows`] with the given build.
+///
+/// # Safety
+/// The CPU must have the features of `build` ([`KernelBuild::runs_here`]).
+#[inline]
+unsafe fn matvec_rows_in(build: KernelBuild, a: &[f64], x: &[f64], y: &mut [f64], first: usize) {
+    match build {
+        // SAFETY (both arms): the caller guarantees the build's features.
+        #[cfg(target_arch = "x86_64")]
+        KernelBuild::Avx512 => unsafe { avx512::matvec_rows(a, x, y, first) },
+        #[cfg(target_arch = "x86_64")]
+        KernelBuild::Avx2 => unsafe { avx2::matvec_rows(a, x, y, first) },
+        _ => matvec_rows_generic(a, x, y, first),
     }
-    matvec_rows_generic(a, x, y, first)
 }
 
 #[inline(always)]
@@ -298,9 +337,32 @@ mod avx2 {
     }
 }
 
+/// The dense kernels compiled with AVX-512F/VL enabled (8-lane vectors), as [`avx2`]: the
+/// same operations in the same order, so the same results (no FMA contraction: the compiler
+/// fuses a·b + c only where the source asks for it).
+#[cfg(target_arch = "x86_64")]
+mod avx512 {
+    use super::DenseBlock;
+
+    #[target_feature(enable = "avx512f,avx512vl")]
+    pub fn matvec_rows(a: &[f64], x: &[f64], y: &mut [f64], first: usize) {
+        super::matvec_rows_generic(a, x, y, first)
+    }
+
+    #[target_feature(enable = "avx512f,avx512vl")]
+    pub fn factor(block: &mut DenseBlock, a: &[f64], n: usize) {
+        block.factor_generic(a, n)
+    }
+
+    #[target_feature(enable = "avx512f,avx512vl")]
+    pub fn solve_in_place(block: &DenseBlock, x: &mut [f64]) {
+        block.solve_in_place_generic(x)
+    }
+}
+
 #[inline(always)]
 fn dot(a: &[f64], b: &[f64]) -> f64 {
-    // Four accumulators so the loop vectorises.
+    // Eight independent accumulators so the loop vectorises.
     let mut s = [0.0; 8];
     let ca = a.chunks_exact(8);
     let cb = b.chunks_exact(8);
@@ -687,6 +749,7 @@ impl LinearWorkspace {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::vlm::aic::{assert_same_bits, builds_under_test};
 
     fn test_matrix(n: usize) -> Vec<f64> {
         // Diagonally dominant non-symmetric matrix with smooth off-diagonal decay.
@@ -753,42 +816,91 @@ mod tests {
         assert!(residual(&a2, &b, &x) < 2e-11);
     }
 
-    /// The AVX2 builds of the dense kernels perform the portable code's operations in the
-    /// same order: matrix–vector product, block LU and block solve equal to the bit.
+    /// Every build of the matrix–vector product this CPU runs (the baseline always, AVX2 and
+    /// AVX-512F/VL where detected) gives the portable code's bits, for row counts and
+    /// lengths that are not multiples of the vector width, and the dispatched build is among
+    /// those tested. On a CPU without AVX-512 the AVX-512 build is not in the list and does
+    /// not run here; that is not a skip: it is the same portable source compiled for wider
+    /// vectors (Rust neither contracts nor reassociates), and CI machines with AVX-512 run
+    /// this test on it.
     #[test]
-    fn avx2_dense_kernels_equal_portable_bit_for_bit() {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if !std::is_x86_feature_detected!("avx2") {
-                return;
-            }
-            let n = 203;
-            let a = test_matrix(n);
-            let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
-            let (mut wide, mut base) = (vec![0.0; n], vec![0.0; n]);
-            // SAFETY: the CPU has AVX2 (checked above).
-            unsafe { avx2::matvec_rows(&a, &x, &mut wide, 0) };
-            matvec_rows_generic(&a, &x, &mut base, 0);
-            assert_eq!(wide, base);
-            let idx: Vec<usize> = (0..n).step_by(3).collect();
-            let mut wide = DenseBlock {
-                idx: idx.clone(),
-                ..DenseBlock::default()
-            };
-            let mut base = DenseBlock {
-                idx,
-                ..DenseBlock::default()
-            };
-            // SAFETY: as above.
-            unsafe { avx2::factor(&mut wide, &a, n) };
-            base.factor_generic(&a, n);
-            assert_eq!((&wide.lu, &wide.piv), (&base.lu, &base.piv));
-            let mut rhs_wide: Vec<f64> = x[..wide.idx.len()].to_vec();
-            let mut rhs_base = rhs_wide.clone();
-            // SAFETY: as above.
-            unsafe { avx2::solve_in_place(&wide, &mut rhs_wide) };
-            base.solve_in_place_generic(&mut rhs_base);
-            assert_eq!(rhs_wide, rhs_base);
+    fn matvec_of_every_build_equals_portable_bit_for_bit() {
+        let builds = builds_under_test("matrix-vector product");
+        let n = 203;
+        let a = test_matrix(n);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+        let (first, rows) = (5, 117);
+        let mut want = vec![0.0; rows];
+        matvec_rows_generic(&a, &x, &mut want, first);
+        for &build in &builds {
+            let mut got = vec![0.0; rows];
+            // SAFETY: `builds_under_test` lists only builds this CPU runs.
+            unsafe { matvec_rows_in(build, &a, &x, &mut got, first) };
+            assert_same_bits(&got, &want, &format!("{build:?}"));
         }
+    }
+
+    /// Every build of the block LU factorisation and of the block solve this CPU runs gives
+    /// the portable code's factors, pivots and solution to the bit (a 68-unknown block
+    /// gathered from every third row and column), and the dispatched build is among those
+    /// tested. On a CPU without AVX-512 the AVX-512 build is not in the list; that is not a
+    /// skip, for the reason given at [`matvec_of_every_build_equals_portable_bit_for_bit`].
+    #[test]
+    fn block_lu_of_every_build_equals_portable_bit_for_bit() {
+        let builds = builds_under_test("block LU factor and solve");
+        let n = 203;
+        let a = test_matrix(n);
+        let block = || DenseBlock {
+            idx: (0..n).step_by(3).collect(),
+            ..DenseBlock::default()
+        };
+        let rhs: Vec<f64> = (0..block().idx.len())
+            .map(|i| (i as f64 * 0.61).cos())
+            .collect();
+        let mut want = block();
+        want.factor_generic(&a, n);
+        let mut want_x = rhs.clone();
+        want.solve_in_place_generic(&mut want_x);
+        for &build in &builds {
+            let mut got = block();
+            let mut got_x = rhs.clone();
+            // SAFETY: `builds_under_test` lists only builds this CPU runs.
+            unsafe {
+                got.factor_in(build, &a, n);
+                got.solve_in_place_in(build, &mut got_x);
+            }
+            assert_same_bits(&got.lu, &want.lu, &format!("{build:?}: LU factors"));
+            assert_eq!(got.piv, want.piv, "{build:?}: pivots");
+            assert_same_bits(&got_x, &want_x, &format!("{build:?}: solution"));
+        }
+    }
+
+    /// The dispatchers give the portable code's bits: the parallel matrix–vector product
+    /// (n above the sequential limit, rows through [`matvec_rows`]) and the block LU factor
+    /// and solve.
+    #[test]
+    fn dispatched_dense_kernels_equal_portable_bit_for_bit() {
+        eprintln!("dispatched build {:?}", kernel_build());
+        let n = 301;
+        assert!(n >= SEQUENTIAL_MATVEC_BELOW, "the parallel path is tested");
+        let a = test_matrix(n);
+        let x: Vec<f64> = (0..n).map(|i| (i as f64 * 0.61).cos()).collect();
+        let (mut got, mut want) = (vec![0.0; n], vec![0.0; n]);
+        matvec(&a, &x, &mut got);
+        matvec_rows_generic(&a, &x, &mut want, 0);
+        assert_same_bits(&got, &want, "matrix-vector product");
+        let mut got = DenseBlock::default();
+        got.factor_full(&a, n);
+        let mut want = DenseBlock {
+            idx: (0..n).collect(),
+            ..DenseBlock::default()
+        };
+        want.factor_generic(&a, n);
+        assert_same_bits(&got.lu, &want.lu, "LU factors");
+        assert_eq!(got.piv, want.piv);
+        let (mut got_x, mut want_x) = (x.clone(), x);
+        got.solve_in_place(&mut got_x);
+        want.solve_in_place_generic(&mut want_x);
+        assert_same_bits(&got_x, &want_x, "solution");
     }
 }
