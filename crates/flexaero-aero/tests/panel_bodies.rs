@@ -3,7 +3,9 @@
 
 use flexaero_aero::FreeStream;
 use flexaero_aero::panel::geometry::PanelModel;
-use flexaero_aero::panel::{PanelSettings, PanelSolver, assemble_into};
+use flexaero_aero::panel::{
+    LinearMethod, PanelSettings, PanelSolver, PanelSurfaceSolution, assemble_into,
+};
 use flexaero_core::Vec3;
 use flexaero_geom::{BodyOfRevolution, BodyProfile, GertlerHull, PanelMesh};
 
@@ -24,6 +26,25 @@ fn flow(alpha: f64) -> FreeStream {
     FreeStream::from_angles(10.0, alpha, 0.0, 1.225, 0.0)
 }
 
+/// Max and RMS of |C_p − (1 − (9/4) sin²θ)| over the panels of a sphere centred at `centre`
+/// in axial flow (θ from the flow axis) that do not touch the poles (the triangles at the two
+/// stagnation points, where the one-sided gradient is first order).
+fn sphere_cp_error(mesh: &PanelMesh, s: &PanelSurfaceSolution, centre: Vec3) -> (f64, f64) {
+    let (mut max_err, mut sum2, mut count) = (0.0f64, 0.0, 0);
+    for (k, c) in s.centroid.iter().enumerate() {
+        if mesh.corner_count(k) == 3 {
+            continue;
+        }
+        let d = c - centre;
+        let sin2 = (d.y * d.y + d.z * d.z) / d.norm_squared();
+        let err = (s.cp[k] - (1.0 - 2.25 * sin2)).abs();
+        max_err = max_err.max(err);
+        sum2 += err * err;
+        count += 1;
+    }
+    (max_err, (sum2 / count as f64).sqrt())
+}
+
 /// Sphere, 40 × 80 = 3200 panels, axial flow: C_p = 1 − (9/4) sin²θ (θ from the flow axis;
 /// exact potential flow, e.g. Katz & Plotkin, *Low-Speed Aerodynamics*, 2001, §3.13) within
 /// 0.01 (1 % of the stagnation value) at every panel that does not touch the poles (the two
@@ -37,20 +58,7 @@ fn sphere_pressure_matches_exact_potential_flow() {
     let sol = PanelSolver::new(PanelSettings::default())
         .solve(std::slice::from_ref(&mesh), &f, Vec3::new(r, 0.0, 0.0))
         .expect("solves");
-    let s = &sol.surfaces[0];
-    let (mut max_err, mut sum2, mut count) = (0.0f64, 0.0, 0);
-    for (k, c) in s.centroid.iter().enumerate() {
-        if mesh.corner_count(k) == 3 {
-            continue;
-        }
-        let d = c - Vec3::new(r, 0.0, 0.0);
-        let sin2 = (d.y * d.y + d.z * d.z) / d.norm_squared();
-        let err = (s.cp[k] - (1.0 - 2.25 * sin2)).abs();
-        max_err = max_err.max(err);
-        sum2 += err * err;
-        count += 1;
-    }
-    let rms = (sum2 / count as f64).sqrt();
+    let (max_err, rms) = sphere_cp_error(&mesh, &sol.surfaces[0], Vec3::new(r, 0.0, 0.0));
     let cf = sol.force.norm() / (f.dynamic_pressure() * std::f64::consts::PI * r * r);
     println!("sphere: max |dCp| {max_err:.2e}, rms {rms:.2e}, C_F {cf:.2e}");
     assert!(max_err < 0.01, "max |ΔCp| = {max_err}");
@@ -181,7 +189,7 @@ fn half_and_full_gertler_hull_agree_to_round_off() {
 /// compact operator) on a wing–hull configuration.
 #[test]
 fn gmres_matches_dense_lu() {
-    use flexaero_aero::panel::{LinearMethod, LinearSolver};
+    use flexaero_aero::panel::LinearSolver;
     let hull = body(
         BodyProfile::Gertler(GertlerHull::series58_parent(6.0, 6.0)),
         24,
@@ -238,10 +246,15 @@ fn gmres_matches_dense_lu() {
     assert!((sols[0].lift - sols[1].lift).abs() < 1e-7 * sols[0].lift.abs());
 }
 
-/// 10 000-panel sphere by GMRES (slow: run with --ignored; timing lives in benches/panel.rs):
-/// C_p within 0.01 of the exact value away from the poles.
+/// 10 000-panel sphere (100 × 100) by GMRES: C_p within 1.5e-3 of the exact value at every
+/// panel that does not touch the poles. The error of the low-order method falls as 1/N
+/// (second order in the panel size): the 3200-panel error of
+/// [`sphere_pressure_matches_exact_potential_flow`] (max 2.31e-3, measured) times 3200/10 000
+/// is 7.4e-4, and 1.5e-3 allows twice that, so a loss of order is caught (measured here:
+/// max 7.43e-4, RMS 4.97e-4; the 3200-panel test's 0.01 is an accuracy requirement, not a
+/// bound for this mesh). Runs by default: 3.5–5.5 s in release on a 2-core AMD EPYC with
+/// other builds running, 0.8 GB of doublet matrix; timing lives in benches/panel.rs.
 #[test]
-#[ignore]
 fn sphere_ten_thousand_panels_by_gmres() {
     let mesh = body(BodyProfile::Sphere { radius: 1.0 }, 100, 100, false);
     let f = flow(0.0);
@@ -250,13 +263,14 @@ fn sphere_ten_thousand_panels_by_gmres() {
         .solve(std::slice::from_ref(&mesh), &f, Vec3::zeros())
         .unwrap();
     println!("10k sphere: {:?} {:?}", t.elapsed(), sol.stats);
-    let s = &sol.surfaces[0];
-    for (k, c) in s.centroid.iter().enumerate() {
-        if mesh.corner_count(k) == 3 {
-            continue;
+    assert!(matches!(
+        sol.stats.method,
+        LinearMethod::Gmres {
+            converged: true,
+            ..
         }
-        let d = c - Vec3::new(1.0, 0.0, 0.0);
-        let sin2 = (d.y * d.y + d.z * d.z) / d.norm_squared();
-        assert!((s.cp[k] - (1.0 - 2.25 * sin2)).abs() < 0.01);
-    }
+    ));
+    let (max_err, rms) = sphere_cp_error(&mesh, &sol.surfaces[0], Vec3::new(1.0, 0.0, 0.0));
+    println!("10k sphere: max |dCp| {max_err:.2e}, rms {rms:.2e}");
+    assert!(max_err < 1.5e-3, "max |ΔCp| = {max_err}");
 }
