@@ -5,7 +5,7 @@
 //! 1/|P − R| precomputed once per vertex in structure-of-arrays scratch, so each segment costs
 //! one cross product, one dot product and one division, and the loops over a vertex row
 //! vectorise. Each kernel has one portable source (`*_generic`, `#[inline(always)]`),
-//! compiled three ways and chosen at run time by [`kernel_build`]: for AVX-512F/VL
+//! compiled three ways and chosen at run time by `kernel_build()`: for AVX-512F/VL
 //! (`avx512`), for AVX2 (`avx2`) and for the baseline target. The builds differ only in
 //! vector width: Rust neither contracts a·b + c into a fused multiply-add nor reassociates
 //! sums, so every build performs the same operations in the same order and gives the same
@@ -373,7 +373,7 @@ fn normal_wash_surface(
 }
 
 /// Writes one influence row: a_k,m = n_k · v_m(C_k) for every ring m of every surface, with
-/// the widest build of the portable kernel this CPU runs ([`kernel_build`]; every build
+/// the widest build of the portable kernel this CPU runs (`kernel_build()`; every build
 /// gives the same bits).
 pub fn aic_row(lattice: &Lattice, k: usize, s: &mut KernelScratch, row: &mut [f64]) {
     // SAFETY: `kernel_build` returns a build whose features this CPU has.

@@ -33,14 +33,16 @@
 //! ([`forces`]); induced drag also from the Trefftz plane ([`trefftz`]).
 //!
 //! **Cost.** Influence rows and bound-point velocities loop over unique segments with
-//! per-vertex P − R and 1/|P − R| in structure-of-arrays scratch (AVX-512 build selected at
-//! run time), rayon over rows. Small systems use dense LU; large ones GMRES with a two-level
+//! per-vertex P − R and 1/|P − R| in structure-of-arrays scratch, rayon over rows; each
+//! kernel (here and in [`solve`]) is one portable source compiled for AVX-512, AVX2 and the
+//! baseline target and chosen at run time, and every build gives the same bits (see
+//! [`aic`]). Small systems use dense LU; large ones GMRES with a two-level
 //! (coarse strip + block-Jacobi) preconditioner; repeated solves on the same mesh topology
 //! warm-start from the previous Γ and reuse the previous factorisation (see [`solve`]).
-//! Measured on the 2-core development machine (criterion medians, other builds running,
-//! load ≈ 1.5–2): 1000-panel half wing with symmetry (100 × 10 panels): cold solve
-//! 12.4–14.5 ms (assembly ≈ 3.3 ms, linear solve ≈ 4.5–6 ms with 21 GMRES iterations,
-//! bound-point velocities ≈ 2.8 ms); a warm coupling-loop solve ≈ 9 ms (1–3 iterations).
+//! Measured on a 2-core AMD EPYC with AVX2 and without AVX-512 (criterion medians, quiet,
+//! AVX2 build): 1000-panel half wing with symmetry (100 × 10 panels): cold solve 16–18 ms
+//! (assembly ≈ 4.8 ms, bound-point velocities ≈ 5.7 ms); a warm coupling-loop solve
+//! ≈ 12.5 ms (1–3 iterations); docs/benchmarks.md has the tables.
 
 pub mod aic;
 pub mod biot_savart;
