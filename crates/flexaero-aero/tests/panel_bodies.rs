@@ -92,9 +92,10 @@ fn lamb_added_mass_formula_matches_lambs_table() {
 /// Prolate spheroid L/D = 5 in axial flow, 60 × 48 panels: surface speed
 /// V/V∞ = (1 + k₁) t_x (Lamb §373: the disturbance potential of a translating spheroid is
 /// linear on the surface so the tangential speed is (1 + k₁) V∞ times the axial component t_x
-/// of the meridian tangent, t_x = (r/b²)/√(x²/a⁴ + r²/b⁴), x from the centre) within 1.5 % on
-/// panels between 5 % and 95 % of the length (measured 8e-5: the low-order method is very
-/// accurate on this smooth body; 0.5 % leaves room for other platforms' round-off in LU).
+/// of the meridian tangent, t_x = (r/b²)/√(x²/a⁴ + r²/b⁴), x from the centre) within 0.5 %
+/// (max relative speed error < 5e-3) on panels between 5 % and 95 % of the length (measured
+/// 8e-5: the low-order method is very accurate on this smooth body; 0.5 % leaves room for other
+/// platforms' round-off in LU).
 #[test]
 fn prolate_ellipsoid_surface_speed_matches_lamb() {
     let (len, dia) = (5.0, 1.0);

@@ -91,8 +91,9 @@ fn closed_form_source_and_doublet_match_quadrature() {
     }
 }
 
-/// The doublet potential jumps by exactly 1 across the panel (±½ at the centroid) and the
-/// far-field point singularities agree with the closed form to O((d/R)²) at R = 10 diameters.
+/// The doublet potential jumps by 1 across the panel (±½ at the centroid, within 1e-8; the
+/// self term is exactly −½) and the far-field point singularities agree with the closed form
+/// at R = 10 diameters (error O((d/R)²): within 1e-3 for the source, 2e-2 for the doublet).
 #[test]
 fn doublet_jump_and_far_field_limits() {
     let f = panel();

@@ -123,8 +123,8 @@ fn pseudo_random(k: usize) -> f64 {
 type Scalar<'a> = &'a dyn Fn(&[Vec3], &[f64], &CompressibleFlow) -> f64;
 
 /// Compares `grad` with central differences of `func` in every Γ_k, every vertex coordinate,
-/// α and U. Error bound: 1e-6 × max(|FD|, floor), the floor being 1e-6 × the largest entry of
-/// the block (derivatives near zero) or `floor_scalar` for α and U.
+/// α and U. Error bound: 1e-6 × max(|FD|, floor), the floor being the largest entry of the
+/// block (derivatives near zero) or `floor_scalar` for α and U.
 #[allow(clippy::too_many_arguments)]
 fn check_gradient(
     what: &str,

@@ -145,6 +145,18 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
         &mut self,
         load: &StaticLoadCase,
     ) -> Result<StaticAeroelasticSolution<A::Mesh, A::Solution>, CoupleError> {
+        self.solve_from(load, None)
+    }
+
+    /// [`Self::solve`] starting from the displacements `initial` of every flexible surface (in
+    /// the order of `model.flexible`; e.g. the equilibrium of a nearby design or flight
+    /// condition), or from the undeformed shape for `None` or displacements of another size.
+    /// The equilibrium is the same to the solver's tolerance; fewer passes reach it.
+    pub fn solve_from(
+        &mut self,
+        load: &StaticLoadCase,
+        initial: Option<&[NodalDisplacements]>,
+    ) -> Result<StaticAeroelasticSolution<A::Mesh, A::Solution>, CoupleError> {
         let n_dof: Vec<usize> = self
             .model
             .flexible
@@ -177,7 +189,17 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
             let state = map.evaluate(&[])?;
             return Ok(state.into_solution(CouplingStatus::Converged, Vec::new(), 1));
         }
-        let u0 = vec![0.0; n_dof.iter().sum()];
+        let u0 = match initial {
+            Some(d)
+                if d.len() == n_dof.len()
+                    && d.iter()
+                        .zip(&n_dof)
+                        .all(|(d, &n)| 6 * d.translation.len() == n) =>
+            {
+                d.iter().flat_map(|d| d.to_vector()).collect()
+            }
+            _ => vec![0.0; n_dof.iter().sum()],
+        };
         let fp = solve_fixed_point(&mut map, &u0, &settings)?;
         let mut evaluations = fp.evaluations;
         let state = match (&fp.status, map.last.take()) {

@@ -5,7 +5,6 @@
 
 use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, StripSection};
 use flexaero_core::Vec3;
-use flexaero_core::bspline::BSpline;
 use flexaero_couple::adjoint::{AdjointFunction, CoupledResidual, DesignInputs, SparLine};
 use flexaero_geom::{Spacing, SurfaceDefinition};
 use flexaero_struct::beam::{BeamElement, Support};
@@ -212,47 +211,70 @@ fn total_derivatives_match_central_differences(r: &CoupledResidual, x0: &DesignI
     }
 }
 
-/// The adjoint work (Gauss–Seidel iterations, aerodynamic and structural solves, reverse
-/// sweeps) is that of one adjoint solve whatever the number of thickness B-spline control
-/// points: dF/dc = Bᵀ dF/dt is a product with the basis matrix. Same counts for 5 and 200.
+/// The direct and the iterative adjoint operators solve the same linear system: their total
+/// derivatives agree to the iterative solve's tolerance (1e-12 relative change; bound 1e-8
+/// relative to the largest component). Their counted work is what each does: the direct
+/// operator two transposed aerodynamic solves, one beam solve and three dense Jacobian
+/// products per function (its rows, factorisations and 6 n_nodes structural columns counted
+/// once in the linearisation); the iterative one, per Gauss–Seidel iteration, one transposed
+/// aerodynamic solve, one beam solve and two reverse sweeps, plus a final consistent pass.
 #[test]
-fn adjoint_cost_does_not_grow_with_the_number_of_design_variables() {
-    for (r, x0) in operators() {
-        adjoint_cost_is_flat(&r, &x0);
-    }
-}
-
-fn adjoint_cost_is_flat(r: &CoupledResidual, x0: &DesignInputs) {
-    let state = r.solve(x0).unwrap();
-    let mid: Vec<f64> = (0..T0.len())
-        .map(|e| {
-            let [a, b] = r.beam.elements[e].nodes;
-            0.5 * (r.beam.nodes[a].y + r.beam.nodes[b].y).abs() / 5.0
-        })
-        .collect();
-    let mut counts = Vec::new();
-    for n_cp in [5, 200] {
-        let basis = BSpline::new(n_cp, 3).unwrap().basis_matrix(&mid);
-        let d = r
-            .total_derivatives(AdjointFunction::TipDeflection, x0, &state)
+fn direct_and_iterative_adjoints_agree_and_count_their_work() {
+    let [(direct, x0), (iterative, _)] = operators();
+    let state = direct.solve(&x0).unwrap();
+    let lin_direct = direct.linearise(&x0, &state).unwrap();
+    let lin_iterative = iterative.linearise(&x0, &state).unwrap();
+    assert!(lin_direct.is_direct() && !lin_iterative.is_direct());
+    let n = direct.aero_panels();
+    let n_dof = 6 * state.beam.nodes.len();
+    assert_eq!(lin_direct.stats.jacobian_rows, 4 * n);
+    assert_eq!(lin_direct.stats.factorisations, 3);
+    assert_eq!(lin_direct.stats.aero_solves, n_dof);
+    assert_eq!(lin_direct.stats.structural_solves, n_dof);
+    assert_eq!(lin_iterative.stats.jacobian_rows, 0);
+    assert_eq!(lin_iterative.stats.factorisations, 2);
+    for f in FUNCTIONS {
+        let a = direct
+            .total_derivatives_with(f, &x0, &state, &lin_direct)
             .unwrap();
-        let grad_cp: Vec<f64> = (0..n_cp)
-            .map(|c| (0..T0.len()).map(|e| basis[(e, c)] * d.thickness[e]).sum())
-            .collect();
-        assert_eq!(grad_cp.len(), n_cp);
-        // Partition of unity of the B-spline basis: Σ_c dF/dc = Σ_e dF/dt_e.
-        let total: f64 = d.thickness.iter().sum();
-        let sum: f64 = grad_cp.iter().sum();
-        assert!((sum - total).abs() <= 1e-12 * total.abs());
-        counts.push(d.stats);
+        let b = iterative
+            .total_derivatives_with(f, &x0, &state, &lin_iterative)
+            .unwrap();
+        assert!(a.status.is_converged() && b.status.is_converged());
+        let all = |d: &flexaero_couple::adjoint::TotalDerivatives| {
+            let mut v = vec![d.alpha, d.speed];
+            v.extend(&d.thickness);
+            v.extend(d.base_vertices.iter().flat_map(|p| [p.x, p.y, p.z]));
+            v
+        };
+        let (va, vb) = (all(&a), all(&b));
+        let scale = va.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+        for (x, y) in va.iter().zip(&vb) {
+            assert!(
+                (x - y).abs() <= 1e-8 * scale,
+                "{f:?}: direct {x:e} vs iterative {y:e}"
+            );
+        }
+        // The lift's own partials are one more product with the force rows (direct) or one
+        // more reverse sweep (iterative).
+        let lift = usize::from(f == AdjointFunction::Lift);
+        let s = a.stats;
+        assert_eq!(
+            (
+                s.iterations,
+                s.aero_solves,
+                s.structural_solves,
+                s.jacobian_products
+            ),
+            (0, 2, 1, 3 + lift),
+            "{f:?}"
+        );
+        assert_eq!(s.reverse_sweeps, 0);
+        let s = b.stats;
+        assert!(s.iterations > 0 && s.iterations < 200, "{f:?}: {s:?}");
+        assert_eq!(s.aero_solves, s.iterations + 1);
+        assert_eq!(s.structural_solves, s.iterations);
+        assert_eq!(s.reverse_sweeps, 2 * (s.iterations + 1) + lift);
+        assert_eq!(s.jacobian_products, 0);
     }
-    assert_eq!(counts[0], counts[1]);
-    // One transposed aero solve and one beam solve per iteration; two reverse sweeps per
-    // iteration without the dense Jacobians, none with them (built once per state).
-    let s = counts[0];
-    assert!(s.iterations > 0 && s.iterations < 200);
-    assert_eq!(s.aero_solves, s.iterations);
-    let dense = r.linearise(x0, &state).unwrap().is_dense();
-    assert_eq!(s.reverse_sweeps, if dense { 0 } else { 2 * s.iterations });
-    assert_eq!(s.structural_solves, s.iterations);
 }

@@ -1,6 +1,8 @@
 //! The sink-speed optimisation at the shipped case's default mesh (26 × 9 nodes, half span):
-//! one analysis, one analysis with the full gradient of every function the problem uses, and
-//! the whole SLSQP optimisation (issue 3 targets: gradient < 3 analyses, optimisation < 0.2 s).
+//! one analysis, one analysis with the full gradient of every function the problem uses (both
+//! from the undeformed shape, as a first evaluation), and the whole SLSQP optimisation (each
+//! design starting from the last one's equilibrium, as `flexaero run` does). Issue 11
+//! targets: analysis + gradient < 25 ms, optimisation < 0.3 s.
 
 use std::path::Path;
 
@@ -18,8 +20,12 @@ fn problem() -> AerostructuralProblem {
 }
 
 fn bench(c: &mut Criterion) {
-    let p = problem();
+    let mut p = problem();
     let x0 = p.baseline();
+    let warm_start = p.warm_start;
+    // Single evaluations from the undeformed shape: repeated at one design, a warm start would
+    // begin at its own equilibrium.
+    p.warm_start = false;
     let mut g = c.benchmark_group("sink_speed");
     g.sample_size(10);
     g.bench_function("analysis", |b| b.iter(|| p.functions(&x0, false).unwrap()));
@@ -31,6 +37,7 @@ fn bench(c: &mut Criterion) {
     g.bench_function("optimisation", |b| {
         b.iter(|| {
             let mut q = p.clone();
+            q.warm_start = warm_start;
             optimise(&mut q, &x0, &history, false).unwrap()
         })
     });

@@ -16,16 +16,32 @@
 //! with A, b, f from [`flexaero_aero::vlm::partials`], H the rigid links, T = Hᵀ at the
 //! bound-vortex end points (the load transfer), K the beam stiffness and W the lumped weight.
 //!
-//! **Adjoint** (J. R. R. A. Martins and A. Ning, *Engineering Design Optimization*, 2021,
-//! §6.7 and §13.3): solve [∂R/∂y]ᵀ ψ = ∂F/∂y by block Gauss–Seidel on the transposed blocks,
+//! **Primal.** The state is the production static solution: [`CoupledResidual::solve`] runs
+//! [`crate::StaticAeroelastic`] (the vortex-lattice solver, the rigid link
+//! [`crate::transfer::BeamToLattice`] and the beam solver of `flexaero run`), and
+//! [`CoupledResidual::state`] takes the state of a solution computed elsewhere (the vehicle's
+//! own analysis), so the functions differentiated are those reported.
 //!
-//! Aᵀ ψ_a = ∂F/∂Γ + (∂f/∂Γ)ᵀ λ(ψ_s),
+//! **Adjoint** (J. R. R. A. Martins and A. Ning, *Engineering Design Optimization*, 2021,
+//! §6.7 and §13.3): [∂R/∂y]ᵀ ψ = ∂F/∂y, i.e.
+//!
+//! Aᵀ ψ_a = ∂F/∂Γ + (∂f/∂Γ)ᵀ λ(ψ_s),  λ = Tᵀ ψ_s,
 //! K ψ_s = ∂F/∂u − Hᵀ (∂R_a/∂X)ᵀ ψ_a + Hᵀ (∂f/∂X)ᵀ λ(ψ_s),
 //!
-//! with Aitken relaxation of ψ_s (the project's fixed-point solver), then dF/dx = ∂F/∂x − ψᵀ ∂R/∂x. Each iteration costs one
-//! transposed aerodynamic solve (factorisation reused), one reverse sweep over the influence
-//! assembly, one force sweep and one beam solve (factorisation reused); none of this depends on
-//! the number of design variables.
+//! then dF/dx = ∂F/∂x − ψᵀ ∂R/∂x. Two operators solve it:
+//!
+//! - **direct** (meshes up to [`CoupledResidual::dense_jacobian_max_panels`]): the
+//!   linearisation builds the row-wise Jacobians ∂R_a/∂(Γ, X, α, U) and ∂f/∂(Γ, X, α, U) once
+//!   and eliminates ψ_a: with P = (∂R_a/∂X) H and Z = T ((∂f/∂Γ) A⁻¹ P − (∂f/∂X) H), the
+//!   structural adjoint solves (I + K⁻¹ Zᵀ) ψ_s = K⁻¹ (∂F/∂u − Pᵀ A⁻ᵀ ∂F/∂Γ), a dense system of
+//!   the beam's 6 n_nodes unknowns factored once per state. Each function then costs two
+//!   transposed aerodynamic solves, one beam solve and two dense Jacobian–vector products;
+//! - **iterative** (larger meshes): block Gauss–Seidel on the transposed blocks with Aitken
+//!   relaxation of ψ_s (the project's fixed-point solver), each iteration one transposed
+//!   aerodynamic solve, two reverse sweeps over the lattice and one beam solve. An iteration
+//!   that does not converge is a status of the result ([`TotalDerivatives::status`]).
+//!
+//! Neither cost depends on the number of design variables; [`AdjointStats`] counts the work.
 
 pub mod geometry;
 
@@ -35,6 +51,7 @@ use flexaero_aero::viscous::{MeshViscousDrag, ViscousFlow};
 use flexaero_aero::vlm::partials::{
     CompressibleFlow, FlowGradient, ForceModel, MachNumber, ResidualFlow, VlmResidual,
 };
+use flexaero_aero::{VlmSettings, VlmSolution};
 use flexaero_core::Vec3;
 use flexaero_geom::SurfaceMesh;
 use flexaero_struct::beam::partials::{
@@ -47,6 +64,11 @@ use crate::CoupleError;
 use crate::fixed_point::{
     CouplingMethod, CouplingSettings, CouplingStatus, FixedPointMap, solve_gauss_seidel_aitken,
 };
+use crate::static_aeroelastic::{
+    AeroelasticConfiguration, FlexibleSurface, StaticAeroelastic, StaticAeroelasticSolution,
+    StaticLoadCase,
+};
+use crate::transfer::{BeamToLattice, SurfaceTransfer};
 pub use geometry::SparLine;
 
 /// The functions whose total derivatives the adjoint gives (full vehicle: a symmetric
@@ -69,17 +91,38 @@ pub enum AdjointFunction {
     Failure,
 }
 
-/// Work counters of one solve (primal or adjoint).
+/// Work counters of a primal solve, a linearisation or an adjoint solve: what was actually
+/// computed, counted where it is computed.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
 pub struct AdjointStats {
-    /// Block Gauss–Seidel iterations.
+    /// Fixed-point iterations (coupled-loop passes of the primal, Gauss–Seidel iterations of
+    /// the iterative adjoint; 0 for the direct adjoint).
     pub iterations: usize,
-    /// Linear solves with A or Aᵀ.
+    /// LU factorisations (influence matrix A, beam stiffness K, structural Schur system).
+    pub factorisations: usize,
+    /// Right-hand sides solved with A or Aᵀ.
     pub aero_solves: usize,
-    /// Beam solves with K.
+    /// Right-hand sides solved with K.
     pub structural_solves: usize,
-    /// Reverse sweeps over the influence assembly (ψᵀ ∂R_a/∂X).
+    /// Rows of the dense Jacobians ∂R_a/∂(Γ, X, α, U) and ∂f/∂(Γ, X, α, U) built (each a
+    /// sweep of every vortex segment's influence on one point).
+    pub jacobian_rows: usize,
+    /// Products of a dense Jacobian (all its rows) with a vector.
+    pub jacobian_products: usize,
+    /// Reverse sweeps over the whole lattice (ψᵀ ∂R_a/∂· or λᵀ ∂f/∂· without the dense rows).
     pub reverse_sweeps: usize,
+}
+
+impl std::ops::AddAssign for AdjointStats {
+    fn add_assign(&mut self, o: Self) {
+        self.iterations += o.iterations;
+        self.factorisations += o.factorisations;
+        self.aero_solves += o.aero_solves;
+        self.structural_solves += o.structural_solves;
+        self.jacobian_rows += o.jacobian_rows;
+        self.jacobian_products += o.jacobian_products;
+        self.reverse_sweeps += o.reverse_sweeps;
+    }
 }
 
 /// The design-dependent inputs of the residual.
@@ -125,7 +168,10 @@ pub struct TotalDerivatives {
     pub thickness: Vec<f64>,
     /// dF/dX₀ per base-mesh vertex \[per m\]; chain with `MeshSensitivities` for twist etc.
     pub base_vertices: Vec<Vec3>,
-    /// Work of the adjoint solve.
+    /// How the adjoint solve ended: always converged for the direct operator; the iterative
+    /// operator's status otherwise (its derivatives are then those of the last iterate).
+    pub status: CouplingStatus,
+    /// Work of the adjoint solve (not counting the shared [`Linearisation`]).
     pub stats: AdjointStats,
 }
 
@@ -144,6 +190,9 @@ impl TotalDerivatives {
 /// The static aeroelastic residual of one surface on one beam with its partials.
 #[derive(Debug, Clone)]
 pub struct CoupledResidual {
+    /// The mesh the residual was built for (name, topology, symmetry; its vertices are
+    /// replaced by those of the inputs).
+    mesh: SurfaceMesh,
     aero: VlmResidual,
     map: SparLine,
     /// The beam template: materials, orientations and support; nodes, radii and thicknesses
@@ -166,9 +215,9 @@ pub struct CoupledResidual {
     /// the air's dynamic viscosity μ \[Pa s\]; `None`: no viscous drag. Needs
     /// `speed_of_sound`.
     pub viscous: Option<(MeshViscousDrag, f64)>,
-    /// Largest mesh (panels) whose adjoint uses the dense row-wise Jacobians of the residual
-    /// and the forces (memory ≈ 8 · 4N · (N + 3 N_vertices) bytes); larger meshes use reverse
-    /// sweeps in every adjoint iteration. Default 800.
+    /// Largest mesh (panels) whose adjoint is solved directly with the dense row-wise
+    /// Jacobians of the residual and the forces (memory ≈ 8 · 4N · (N + 3 N_vertices) bytes);
+    /// larger meshes use the iterative operator with reverse sweeps. Default 800.
     pub dense_jacobian_max_panels: usize,
     /// KS aggregation parameter ρ of [`AdjointFunction::Failure`], default 100.
     pub rho_ks: f64,
@@ -176,6 +225,14 @@ pub struct CoupledResidual {
     pub tolerance: f64,
     /// Iteration limit, default 200.
     pub max_iterations: usize,
+}
+
+fn singular_influence_matrix() -> CoupleError {
+    CoupleError::OutOfRange {
+        quantity: "aerodynamic influence matrix".into(),
+        value: f64::NAN,
+        range: "non-singular (check the mesh)".into(),
+    }
 }
 
 fn to_vec(d: &NodalDisplacements) -> Vec<f64> {
@@ -287,6 +344,7 @@ impl CoupledResidual {
             return Err(bad("density [kg/m^3]", density, "finite and > 0"));
         }
         Ok(Self {
+            mesh: mesh.clone(),
             aero,
             map,
             beam,
@@ -302,6 +360,11 @@ impl CoupledResidual {
             tolerance: 1e-12,
             max_iterations: 200,
         })
+    }
+
+    /// Panels of the vortex lattice.
+    pub fn aero_panels(&self) -> usize {
+        self.aero.n_panels()
     }
 
     /// The mesh-to-beam map.
@@ -383,17 +446,16 @@ impl CoupledResidual {
         }
     }
 
-    fn deformed(&self, base: &[Vec3], nodes: &[Vec3], u: &NodalDisplacements) -> Vec<Vec3> {
-        base.iter()
-            .zip(self.map.links().link(base, nodes, u))
-            .map(|(a, b)| a + b)
-            .collect()
-    }
-
-    fn lu(&self, x: &[Vec3], flow: &CompressibleFlow) -> Result<PartialPivLu<f64>, CoupleError> {
+    fn lu(
+        &self,
+        x: &[Vec3],
+        flow: &CompressibleFlow,
+        stats: &mut AdjointStats,
+    ) -> Result<PartialPivLu<f64>, CoupleError> {
         let n = self.aero.n_panels();
         let a = self.aero.influence_matrix(x, flow)?;
         let m = Mat::from_fn(n, n, |i, j| a[i * n + j]);
+        stats.factorisations += 1;
         Ok(m.partial_piv_lu())
     }
 
@@ -401,6 +463,7 @@ impl CoupledResidual {
         lu: &PartialPivLu<f64>,
         rhs: &[f64],
         transpose: bool,
+        stats: &mut AdjointStats,
     ) -> Result<Vec<f64>, CoupleError> {
         let mut x = Mat::from_fn(rhs.len(), 1, |i, _| rhs[i]);
         if transpose {
@@ -408,57 +471,96 @@ impl CoupledResidual {
         } else {
             lu.solve_in_place(x.as_mut());
         }
+        stats.aero_solves += 1;
         let out: Vec<f64> = (0..rhs.len()).map(|i| x[(i, 0)]).collect();
         if out.iter().all(|v| v.is_finite()) {
             Ok(out)
         } else {
-            Err(CoupleError::OutOfRange {
-                quantity: "aerodynamic influence matrix".into(),
-                value: f64::NAN,
-                range: "non-singular (check the mesh)".into(),
-            })
+            Err(singular_influence_matrix())
         }
     }
 
-    /// Solves R(y, x) = 0 as the fixed point u = G(u) of the coupled loop (aerodynamic solve on
-    /// the deformed mesh, loads, beam solve) with the project's Gauss–Seidel/Aitken solver
-    /// ([`crate::fixed_point::solve_gauss_seidel_aitken`]: divergence detection included) to a
-    /// relative residual below `tolerance`. A solve that does not converge returns its last
-    /// iterate with the status and the residual history.
+    /// Solves R(y, x) = 0 with the production static solver: the coupled loop of
+    /// [`StaticAeroelastic`] (vortex-lattice solve on the mesh deformed by the rigid link
+    /// [`BeamToLattice`], load transfer, beam solve) by Gauss–Seidel/Aitken iteration (divergence
+    /// and rotation-limit detection included) to a relative residual below `tolerance`. A
+    /// solve that does not converge returns its last iterate with the status and the residual
+    /// history.
     pub fn solve(&self, inputs: &DesignInputs) -> Result<CoupledState, CoupleError> {
         let beam = self.beam_at(inputs)?;
-        let flow = self.flow(inputs);
-        let mut map = PrimalLoop {
-            residual: self,
-            base: &inputs.base,
-            nodes: beam.nodes.clone(),
-            solver: LinearBeamSolver::new(&beam)?,
-            weight: beam.gravity_loads(self.gravity),
-            flow,
-            passes: 0,
+        let mesh = SurfaceMesh {
+            vertices: inputs.base.clone(),
+            ..self.mesh.clone()
         };
-        let solution = solve_gauss_seidel_aitken(
-            &mut map,
-            &vec![0.0; 6 * beam.nodes.len()],
-            &self.loop_settings(),
-        )?;
-        let passes = map.passes;
-        // Γ consistent with the final u.
-        let displacement = from_vec(&solution.u);
-        let vertices = self.deformed(&inputs.base, &beam.nodes, &displacement);
-        let gamma = self.circulation(&vertices, &flow)?;
+        let transfer = BeamToLattice::new(&mesh, &beam.nodes)?;
+        let n_nodes = beam.nodes.len();
+        let configuration = AeroelasticConfiguration {
+            meshes: vec![mesh],
+            flexible: vec![FlexibleSurface {
+                surface: 0,
+                beam,
+                transfer: SurfaceTransfer::RigidLink(transfer),
+                weight: true,
+                applied_loads: NodalLoads::zeros(n_nodes),
+            }],
+        };
+        let mut solver =
+            StaticAeroelastic::new(configuration, VlmSettings::default(), self.loop_settings())?;
+        let solution = solver.solve(&StaticLoadCase {
+            free_stream: self.flow(inputs).free_stream(),
+            gravity: self.gravity,
+        })?;
+        self.state(inputs, &solution)
+    }
+
+    /// The state of this residual in a production static `solution` at `inputs` (surface 0
+    /// and flexible surface 0 of the solution are this residual's): Γ of the last
+    /// vortex-lattice solve, its deformed mesh, the beam displacements, the status and the
+    /// residual history. Errors: a solution of another mesh or beam.
+    pub fn state(
+        &self,
+        inputs: &DesignInputs,
+        solution: &StaticAeroelasticSolution<SurfaceMesh, VlmSolution>,
+    ) -> Result<CoupledState, CoupleError> {
+        let beam = self.beam_at(inputs)?;
+        let mismatch = |what: &str| CoupleError::Mismatch {
+            surface: self.mesh.name.clone(),
+            reason: format!("the static solution's {what} is not this residual's"),
+        };
+        let gamma = solution
+            .aero
+            .surfaces
+            .first()
+            .map(|s| s.gamma.clone())
+            .filter(|g| g.len() == self.aero.n_panels())
+            .ok_or_else(|| mismatch("circulation"))?;
+        let vertices = solution
+            .meshes
+            .first()
+            .map(|m| m.vertices.clone())
+            .filter(|v| v.len() == self.aero.n_vertices())
+            .ok_or_else(|| mismatch("mesh"))?;
+        let displacement = solution
+            .displacements
+            .first()
+            .cloned()
+            .filter(|d| d.translation.len() == beam.nodes.len())
+            .ok_or_else(|| mismatch("beam displacement"))?;
+        let passes = solution.loop_evaluations;
         Ok(CoupledState {
             gamma,
             displacement,
             vertices,
             beam,
-            residual_history: solution.residual_history,
-            status: solution.status,
+            residual_history: solution.residual_history.clone(),
+            status: solution.status.clone(),
             stats: AdjointStats {
                 iterations: passes,
-                aero_solves: passes + 1,
+                // Per pass: one factorisation and solve of A; K factored once.
+                factorisations: passes + 1,
+                aero_solves: passes,
                 structural_solves: passes,
-                reverse_sweeps: 0,
+                ..AdjointStats::default()
             },
         })
     }
@@ -471,14 +573,6 @@ impl CoupledResidual {
             max_iterations: self.max_iterations,
             initial_relaxation: 1.0,
         }
-    }
-
-    /// Γ = A⁻¹ b on the mesh `x`.
-    fn circulation(&self, x: &[Vec3], flow: &CompressibleFlow) -> Result<Vec<f64>, CoupleError> {
-        let n = self.aero.n_panels();
-        let lu = self.lu(x, flow)?;
-        let r0 = self.aero.tangency_residual(x, &vec![0.0; n], flow)?;
-        Self::aero_solve(&lu, &r0.iter().map(|r| -r).collect::<Vec<_>>(), false)
     }
 
     /// The value of `function` at a converged `state` for `inputs`.
@@ -522,12 +616,14 @@ impl CoupledResidual {
     }
 
     /// Partials of `function` at fixed states: the aerodynamic part (∂F/∂Γ, ∂F/∂X, ∂F/∂α,
-    /// ∂F/∂U), ∂F/∂u, ∂F/∂t, and the explicit geometric part (∂F/∂x_n, ∂F/∂r).
+    /// ∂F/∂U), ∂F/∂u, ∂F/∂t, and the explicit geometric part (∂F/∂x_n, ∂F/∂r); from the
+    /// linearisation's dense force rows where it has them.
     fn function_partials(
         &self,
         function: AdjointFunction,
         inputs: &DesignInputs,
         state: &CoupledState,
+        lin: Option<&Linearisation>,
     ) -> Result<FunctionPartials, CoupleError> {
         let flow = self.flow(inputs);
         let mut p = FunctionPartials::zeros(
@@ -537,14 +633,29 @@ impl CoupledResidual {
             state.beam.elements.len(),
         );
         match function {
-            AdjointFunction::Lift => {
-                p.aero = self.aero.lift_force_gradient(
-                    &state.vertices,
-                    &state.gamma,
-                    &flow,
-                    ForceModel::KuttaJoukowski,
-                )?;
-            }
+            AdjointFunction::Lift => match lin.and_then(|l| l.rows().map(|r| (l, r.1))) {
+                // L = m Σ_k f_k · L̂(α): the force rows weighted by m L̂, and m Σ f_k · ∂L̂/∂α
+                // with ∂L̂/∂α = −D̂ (as `lift_force_gradient`, without its sweep).
+                Some((lin, force_rows)) => {
+                    let m = self.aero.vehicle_factor();
+                    let lift = flow.lift_direction();
+                    let mut g = FlowGradient::weighted_sum(force_rows, |r| m * lift[r % 3])
+                        .ok_or_else(AdjointLoop::no_rows)?;
+                    let drag = flow.drag_direction();
+                    g.alpha -= m * lin.forces.iter().map(|f| f.dot(&drag)).sum::<f64>();
+                    p.aero = g;
+                    p.stats.jacobian_products += 1;
+                }
+                None => {
+                    p.aero = self.aero.lift_force_gradient(
+                        &state.vertices,
+                        &state.gamma,
+                        &flow,
+                        ForceModel::KuttaJoukowski,
+                    )?;
+                    p.stats.reverse_sweeps += 1;
+                }
+            },
             AdjointFunction::InducedDrag => {
                 p.aero = self
                     .aero
@@ -598,10 +709,10 @@ impl CoupledResidual {
     }
 
     /// The linearisation of the coupled residual at `state` that every function's adjoint
-    /// shares: the factorisations of A and K, the panel forces and — on meshes of at most
-    /// `dense_jacobian_max_panels` panels — the row-wise Jacobians ∂R_a/∂(Γ, X, α, U) and
-    /// ∂f/∂(Γ, X, α, U) (about four reverse sweeps in all), so that each adjoint iteration is a
-    /// pair of dense matrix–vector products instead of two sweeps.
+    /// shares: the factorisations of A and K and the panel forces; on meshes of at most
+    /// `dense_jacobian_max_panels` panels also the row-wise Jacobians ∂R_a/∂(Γ, X, α, U) and
+    /// ∂f/∂(Γ, X, α, U) (the three force rows of a panel share one sweep) and the factored
+    /// structural system of the direct adjoint (module documentation).
     pub fn linearise(
         &self,
         inputs: &DesignInputs,
@@ -609,27 +720,131 @@ impl CoupledResidual {
     ) -> Result<Linearisation, CoupleError> {
         let flow = self.flow(inputs);
         let (x, gamma) = (&state.vertices, &state.gamma);
-        let dense = self.aero.n_panels() <= self.dense_jacobian_max_panels;
+        let mut stats = AdjointStats::default();
+        let lu = self.lu(x, &flow, &mut stats)?;
+        let beam = LinearBeamSolver::new(&state.beam)?;
+        stats.factorisations += 1;
+        let forces = self
+            .aero
+            .forces(x, gamma, &flow, ForceModel::KuttaJoukowski)?;
+        let operator = if self.aero.n_panels() <= self.dense_jacobian_max_panels {
+            let residual_rows = self.aero.tangency_residual_jacobian(x, gamma, &flow)?;
+            let force_rows =
+                self.aero
+                    .forces_jacobian(x, gamma, &flow, ForceModel::KuttaJoukowski)?;
+            stats.jacobian_rows += residual_rows.len() + force_rows.len();
+            let structural = self.structural_system(
+                &inputs.base,
+                &state.beam.nodes,
+                &lu,
+                &beam,
+                &residual_rows,
+                &force_rows,
+                &mut stats,
+            )?;
+            AdjointOperator::Direct {
+                residual_rows,
+                force_rows,
+                structural,
+            }
+        } else {
+            AdjointOperator::Iterative
+        };
         Ok(Linearisation {
-            lu: self.lu(x, &flow)?,
-            beam: LinearBeamSolver::new(&state.beam)?,
-            forces: self
-                .aero
-                .forces(x, gamma, &flow, ForceModel::KuttaJoukowski)?,
-            residual_rows: if dense {
-                Some(self.aero.tangency_residual_jacobian(x, gamma, &flow)?)
-            } else {
-                None
-            },
-            force_rows: if dense {
-                Some(
-                    self.aero
-                        .forces_jacobian(x, gamma, &flow, ForceModel::KuttaJoukowski)?,
-                )
-            } else {
-                None
-            },
+            lu,
+            beam,
+            forces,
+            operator,
+            stats,
         })
+    }
+
+    /// The factored structural system I + K⁻¹ Zᵀ of the direct adjoint, Z = T ((∂f/∂Γ) A⁻¹ P
+    /// − (∂f/∂X) H), P = (∂R_a/∂X) H (module documentation), from the dense rows.
+    #[allow(clippy::too_many_arguments)]
+    fn structural_system(
+        &self,
+        base: &[Vec3],
+        nodes: &[Vec3],
+        lu: &PartialPivLu<f64>,
+        beam: &LinearBeamSolver,
+        residual_rows: &[FlowGradient],
+        force_rows: &[FlowGradient],
+        stats: &mut AdjointStats,
+    ) -> Result<PartialPivLu<f64>, CoupleError> {
+        let links = self.map.links();
+        let n = self.aero.n_panels();
+        let n_dof = 6 * nodes.len();
+        let nn = nodes.len();
+        // Hᵀ of each row's vertex gradient (the rows of P and of (∂f/∂X) H): node j of column
+        // j takes (g_v, (x₀_v − X_j) × g_v), as `ColumnLinks::link_transpose`.
+        let vertex_arms: Vec<Vec3> = base
+            .iter()
+            .enumerate()
+            .map(|(v, x)| x - nodes[v % nn])
+            .collect();
+        let projected = |rows: &[FlowGradient]| {
+            let mut m = vec![0.0; rows.len() * n_dof];
+            for (row, out) in rows.iter().zip(m.chunks_mut(n_dof)) {
+                for (v, g) in row.vertices.iter().enumerate() {
+                    let j = v % nn;
+                    let moment = vertex_arms[v].cross(g);
+                    for c in 0..3 {
+                        out[6 * j + c] += g[c];
+                        out[6 * j + 3 + c] += moment[c];
+                    }
+                }
+            }
+            Mat::from_fn(rows.len(), n_dof, |r, c| m[r * n_dof + c])
+        };
+        // T M for a 3N-row matrix M given by `entry(row, column)` (row 3k + c: component c of
+        // panel k's force), panel by panel: half of panel k's force goes to each end point of
+        // its bound vortex and through its rigid link to that edge's node, as
+        // `ColumnLinks::lattice_loads`.
+        let arms = links.bound_arms(base, nodes);
+        let transfer = |width: usize, entry: &dyn Fn(usize, usize) -> f64| -> Mat<f64> {
+            let mut out = Mat::<f64>::zeros(n_dof, width);
+            for (k, (cols, arm)) in arms.iter().enumerate() {
+                for col in 0..width {
+                    let half = 0.5
+                        * Vec3::new(
+                            entry(3 * k, col),
+                            entry(3 * k + 1, col),
+                            entry(3 * k + 2, col),
+                        );
+                    for (node, arm) in cols.iter().zip(arm) {
+                        let moment = arm.cross(&half);
+                        for c in 0..3 {
+                            out[(6 * node + c, col)] += half[c];
+                            out[(6 * node + 3 + c, col)] += moment[c];
+                        }
+                    }
+                }
+            }
+            out
+        };
+        // A⁻¹ P.
+        let mut ainv_p = projected(residual_rows);
+        lu.solve_in_place(ainv_p.as_mut());
+        stats.aero_solves += n_dof;
+        // Z = G A⁻¹ P − T (∂f/∂X) H, G = T ∂f/∂Γ (6 n_nodes × N).
+        let g = transfer(n, &|r, m| force_rows[r].gamma[m]);
+        let fxh = projected(force_rows);
+        let z = &g * &ainv_p - transfer(n_dof, &|r, j| fxh[(r, j)]);
+        // Column i of Zᵀ is row i of Z, as a load case; K⁻¹ of each is column i of K⁻¹ Zᵀ.
+        let cases: Vec<NodalLoads> = (0..n_dof)
+            .map(|i| loads_from_vec(&(0..n_dof).map(|r| z[(i, r)]).collect::<Vec<_>>()))
+            .collect();
+        let solved = beam.solve_many(&cases)?;
+        stats.structural_solves += n_dof;
+        let mut system = Mat::<f64>::identity(n_dof, n_dof);
+        for (i, d) in solved.iter().enumerate() {
+            for (r, x) in to_vec(d).into_iter().enumerate() {
+                system[(r, i)] += x;
+            }
+        }
+        stats.factorisations += 1;
+        Ok(system.partial_piv_lu())
     }
 
     /// [`Self::total_derivatives`] with a linearisation of this state from [`Self::linearise`]
@@ -644,55 +859,64 @@ impl CoupledResidual {
         let flow = self.flow(inputs);
         let beam = &state.beam;
         let nodes = &beam.nodes;
-        let x = &state.vertices;
-        let gamma = &state.gamma;
         let base = &inputs.base;
-        let fp = self.function_partials(function, inputs, state)?;
+        let links = self.map.links();
+        let fp = self.function_partials(function, inputs, state, Some(lin))?;
         // ∂F/∂u including the aerodynamic part through X = X₀ + H u.
-        let fu_x = loads_vec(
-            &self
-                .map
-                .links()
-                .link_transpose(base, nodes, &fp.aero.vertices),
-        );
+        let fu_x = loads_vec(&links.link_transpose(base, nodes, &fp.aero.vertices));
         let rhs_u: Vec<f64> = fp.u.iter().zip(&fu_x).map(|(a, b)| a + b).collect();
         let mut adjoint = AdjointLoop {
             residual: self,
             base,
             nodes,
-            x,
-            gamma,
+            x: &state.vertices,
+            gamma: &state.gamma,
             flow: &flow,
             lin,
             fp: &fp,
             rhs_u: &rhs_u,
-            stats: AdjointStats::default(),
+            stats: fp.stats,
         };
-        let solution = solve_gauss_seidel_aitken(
-            &mut adjoint,
-            &vec![0.0; rhs_u.len()],
-            &self.loop_settings(),
-        )?;
-        let stats = adjoint.stats;
-        if !solution.status.is_converged() {
-            return Err(CoupleError::OutOfRange {
-                quantity: "coupled adjoint iteration".into(),
-                value: solution
-                    .residual_history
-                    .last()
-                    .copied()
-                    .unwrap_or(f64::NAN),
-                range: format!(
-                    "a converged adjoint ({}); the adjoint of a converged, stable primal \
-                     converges at the primal's rate",
-                    solution.status.describe()
-                ),
-            });
-        }
-        let psi_s = solution.u;
+        let (psi_s, status) = match &lin.operator {
+            AdjointOperator::Direct {
+                residual_rows,
+                structural,
+                ..
+            } => {
+                // ψ_s = (I + K⁻¹ Zᵀ)⁻¹ K⁻¹ (∂F/∂u − Pᵀ A⁻ᵀ ∂F/∂Γ).
+                let y = Self::aero_solve(&lin.lu, &fp.aero.gamma, true, &mut adjoint.stats)?;
+                let ry = FlowGradient::weighted_sum(residual_rows, |k| y[k])
+                    .ok_or_else(AdjointLoop::no_rows)?;
+                adjoint.stats.jacobian_products += 1;
+                let py = loads_vec(&links.link_transpose(base, nodes, &ry.vertices));
+                let b: Vec<f64> = rhs_u.iter().zip(&py).map(|(a, p)| a - p).collect();
+                let kb = lin.beam.solve(&loads_from_vec(&b))?;
+                adjoint.stats.structural_solves += 1;
+                let mut psi = Mat::from_fn(b.len(), 1, |i, _| to_vec(&kb)[i]);
+                structural.solve_in_place(psi.as_mut());
+                let psi: Vec<f64> = (0..b.len()).map(|i| psi[(i, 0)]).collect();
+                if psi.iter().any(|v| !v.is_finite()) {
+                    return Err(CoupleError::OutOfRange {
+                        quantity: "structural adjoint system".into(),
+                        value: f64::NAN,
+                        range: "non-singular (a statically unstable equilibrium?)".into(),
+                    });
+                }
+                (psi, CouplingStatus::Converged)
+            }
+            AdjointOperator::Iterative => {
+                let solution = solve_gauss_seidel_aitken(
+                    &mut adjoint,
+                    &vec![0.0; rhs_u.len()],
+                    &self.loop_settings(),
+                )?;
+                (solution.u, solution.status)
+            }
+        };
         // Final consistent pass: ψ_a and the force term for the final ψ_s.
         let psi_nodes = from_vec(&psi_s);
         let (_, rvjp, fvjp) = adjoint.aero_adjoint(&psi_s)?;
+        let stats = adjoint.stats;
 
         // dF/dx = ∂F/∂x − ψ_aᵀ ∂R_a/∂x − ψ_sᵀ ∂R_s/∂x, with R_s = K u − T f − W.
         let n_v = base.len();
@@ -703,7 +927,6 @@ impl CoupledResidual {
             .collect();
         let mut g_x0 = g_x.clone();
         let mut g_nodes = fp.nodes.clone();
-        let links = self.map.links();
         links.link_geometry_vjp(&state.displacement, &g_x, &mut g_x0, &mut g_nodes);
         links.loads_geometry_vjp(&lin.forces, &psi_nodes, &mut g_x0, &mut g_nodes);
         let dku = stiffness_vjp(beam, &state.displacement, &psi_nodes)?;
@@ -730,6 +953,7 @@ impl CoupledResidual {
                 .map(|e| fp.thickness[e] - dku.thickness[e] + dw.thickness[e])
                 .collect(),
             base_vertices: g_x0,
+            status,
             stats,
         })
     }
@@ -737,6 +961,8 @@ impl CoupledResidual {
 
 /// Explicit partials of one function.
 struct FunctionPartials {
+    /// Work of computing them.
+    stats: AdjointStats,
     aero: FlowGradient,
     u: Vec<f64>,
     thickness: Vec<f64>,
@@ -747,6 +973,7 @@ struct FunctionPartials {
 impl FunctionPartials {
     fn zeros(n_panels: usize, n_vertices: usize, n_nodes: usize, n_elements: usize) -> Self {
         Self {
+            stats: AdjointStats::default(),
             aero: FlowGradient {
                 gamma: vec![0.0; n_panels],
                 vertices: vec![Vec3::zeros(); n_vertices],
@@ -761,48 +988,47 @@ impl FunctionPartials {
     }
 }
 
-/// The primal coupled loop u ↦ G(u) (aero solve on X₀ + H u, loads, beam solve).
-struct PrimalLoop<'a> {
-    residual: &'a CoupledResidual,
-    base: &'a [Vec3],
-    nodes: Vec<Vec3>,
-    solver: LinearBeamSolver,
-    weight: NodalLoads,
-    flow: CompressibleFlow,
-    passes: usize,
-}
-
-impl FixedPointMap for PrimalLoop<'_> {
-    type Error = CoupleError;
-    fn apply(&mut self, u: &[f64]) -> Result<Vec<f64>, CoupleError> {
-        self.passes += 1;
-        let r = self.residual;
-        let x = r.deformed(self.base, &self.nodes, &from_vec(u));
-        let gamma = r.circulation(&x, &self.flow)?;
-        let f = r
-            .aero
-            .forces(&x, &gamma, &self.flow, ForceModel::KuttaJoukowski)?;
-        let mut loads = r.map.links().lattice_loads(self.base, &self.nodes, &f);
-        loads += &self.weight;
-        Ok(to_vec(&self.solver.solve(&loads)?))
-    }
-}
-
 /// The linearisation of the coupled residual at one state ([`CoupledResidual::linearise`]).
 pub struct Linearisation {
     lu: PartialPivLu<f64>,
     beam: LinearBeamSolver,
     forces: Vec<Vec3>,
-    /// Row k: ∂R_a,k/∂(Γ, X, α, U) (dense path).
-    residual_rows: Option<Vec<FlowGradient>>,
-    /// Row 3k + c: ∂f_k,c/∂(Γ, X, α, U) (dense path).
-    force_rows: Option<Vec<FlowGradient>>,
+    operator: AdjointOperator,
+    /// Work of building it.
+    pub stats: AdjointStats,
+}
+
+/// How the adjoint system is solved (module documentation).
+enum AdjointOperator {
+    /// Dense rows and the factored structural system.
+    Direct {
+        /// Row k: ∂R_a,k/∂(Γ, X, α, U).
+        residual_rows: Vec<FlowGradient>,
+        /// Row 3k + c: ∂f_k,c/∂(Γ, X, α, U).
+        force_rows: Vec<FlowGradient>,
+        /// LU of I + K⁻¹ Zᵀ.
+        structural: PartialPivLu<f64>,
+    },
+    /// Reverse sweeps inside block Gauss–Seidel.
+    Iterative,
 }
 
 impl Linearisation {
-    /// Whether the adjoint iterations use the dense Jacobians (else reverse sweeps).
-    pub fn is_dense(&self) -> bool {
-        self.residual_rows.is_some()
+    /// Whether the adjoint is solved directly with the dense Jacobians (else iteratively
+    /// with reverse sweeps).
+    pub fn is_direct(&self) -> bool {
+        matches!(self.operator, AdjointOperator::Direct { .. })
+    }
+
+    fn rows(&self) -> Option<(&[FlowGradient], &[FlowGradient])> {
+        match &self.operator {
+            AdjointOperator::Direct {
+                residual_rows,
+                force_rows,
+                ..
+            } => Some((residual_rows, force_rows)),
+            AdjointOperator::Iterative => None,
+        }
     }
 }
 
@@ -842,9 +1068,13 @@ impl AdjointLoop<'_> {
             .map
             .links()
             .load_weights(self.base, self.nodes, &from_vec(psi_s));
-        let fvjp = match &self.lin.force_rows {
-            Some(rows) => FlowGradient::weighted_sum(rows, |q| lambda[q / 3][q % 3])
-                .ok_or_else(Self::no_rows)?,
+        let rows = self.lin.rows();
+        let fvjp = match rows {
+            Some((_, force_rows)) => {
+                self.stats.jacobian_products += 1;
+                FlowGradient::weighted_sum(force_rows, |q| lambda[q / 3][q % 3])
+                    .ok_or_else(Self::no_rows)?
+            }
             None => {
                 self.stats.reverse_sweeps += 1;
                 r.aero
@@ -854,11 +1084,11 @@ impl AdjointLoop<'_> {
         let rhs_a: Vec<f64> = (0..self.fp.aero.gamma.len())
             .map(|k| self.fp.aero.gamma[k] + fvjp.gamma[k])
             .collect();
-        let psi_a = CoupledResidual::aero_solve(&self.lin.lu, &rhs_a, true)?;
-        self.stats.aero_solves += 1;
-        let rvjp = match &self.lin.residual_rows {
-            Some(rows) => {
-                FlowGradient::weighted_sum(rows, |k| psi_a[k]).ok_or_else(Self::no_rows)?
+        let psi_a = CoupledResidual::aero_solve(&self.lin.lu, &rhs_a, true, &mut self.stats)?;
+        let rvjp = match rows {
+            Some((residual_rows, _)) => {
+                self.stats.jacobian_products += 1;
+                FlowGradient::weighted_sum(residual_rows, |k| psi_a[k]).ok_or_else(Self::no_rows)?
             }
             None => {
                 self.stats.reverse_sweeps += 1;

@@ -84,6 +84,20 @@ impl ColumnLinks {
         0.75 * x0[i * nc + j] + 0.25 * x0[(i + 1) * nc + j]
     }
 
+    /// For each lattice panel (i, j) (index i·(n_cols − 1) + j): the nodes of its two edge
+    /// columns, [j, j + 1], and the arms e_(i,col) − X_col from those nodes to its
+    /// bound-vortex end points, through which [`Self::lattice_loads`] sends half its force.
+    pub fn bound_arms(&self, x0: &[Vec3], nodes: &[Vec3]) -> Vec<([usize; 2], [Vec3; 2])> {
+        let ns = self.n_cols - 1;
+        (0..(self.n_rows - 1) * ns)
+            .map(|k| {
+                let (i, j) = (k / ns, k % ns);
+                let arm = |col: usize| self.bound_end(x0, i, col) - nodes[col];
+                ([j, j + 1], [arm(j), arm(j + 1)])
+            })
+            .collect()
+    }
+
     /// Nodal loads of the lattice panel forces `f` (panel (i, j) at index i·(n_cols − 1) + j),
     /// half of each at the two bound-vortex end points (module documentation).
     pub fn lattice_loads(&self, x0: &[Vec3], nodes: &[Vec3], f: &[Vec3]) -> NodalLoads {

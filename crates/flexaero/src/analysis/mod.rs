@@ -122,10 +122,23 @@ impl StaticAnalysis {
         vehicle: &Vehicle,
         flight: &FlightCondition,
     ) -> Result<StaticResult, FlexaeroError> {
+        self.solve_from(vehicle, flight, None)
+    }
+
+    /// [`Self::solve`] starting from the beam displacements `initial` of every flexible
+    /// surface (e.g. those of a nearby design), or from the undeformed shape for `None`.
+    pub fn solve_from(
+        &mut self,
+        vehicle: &Vehicle,
+        flight: &FlightCondition,
+        initial: Option<&[NodalDisplacements]>,
+    ) -> Result<StaticResult, FlexaeroError> {
         let load = flight.load_case();
         match &mut self.solver {
-            Solver::Vlm(s) => summary::reduce_vlm(vehicle, flight, s.solve(&load)?),
-            Solver::Panel(s) => summary::reduce_panel(vehicle, flight, s.solve(&load)?),
+            Solver::Vlm(s) => summary::reduce_vlm(vehicle, flight, s.solve_from(&load, initial)?),
+            Solver::Panel(s) => {
+                summary::reduce_panel(vehicle, flight, s.solve_from(&load, initial)?)
+            }
         }
     }
 }

@@ -21,11 +21,13 @@ use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, Stri
 use flexaero_core::Vec3;
 use flexaero_couple::transfer::{SurfaceTransfer, TransferKind};
 use flexaero_couple::{AeroelasticConfiguration, FlexibleSurface, PanelWingTransfer};
-use flexaero_geom::{BodyOfRevolution, LiftingSurface, PanelMesh, SurfaceMesh};
+use flexaero_geom::{BodyOfRevolution, LiftingSurface, PanelMesh, SurfaceDefinition, SurfaceMesh};
 use flexaero_struct::{NodalLoads, SectionBeamElement};
 
 use crate::FlexaeroError;
-use crate::case::{AeroKind, Case, FormFactorMachKind, TransferSpec};
+use crate::case::{
+    AeroKind, Case, FormFactorMachKind, Reference, Structure, Surface, TransferSpec,
+};
 pub use body::{body_reference, build_body, panel_settings};
 pub use flight::{FlightCondition, MAX_MACH};
 pub use structure::{
@@ -108,6 +110,60 @@ impl Vehicle {
         )?))
     }
 
+    /// Rebuilds surface `k` in place from a new planform `definition` (the airfoil it
+    /// carries is reused: no file is read) and the case surface `spec` (its structure's
+    /// parameters, e.g. wall thicknesses): the geometry with the surface's mounting, the
+    /// lattice mesh, the beam and transfer of its structure, and the reference values the case
+    /// leaves to the first surface (`reference`: the case's `[reference]`). What a design
+    /// change touches, without validating or rebuilding the rest of the case. Errors: a
+    /// panel-method vehicle (its thick meshes are not rebuilt here), an invalid geometry or
+    /// structure.
+    pub fn update_surface(
+        &mut self,
+        k: usize,
+        definition: SurfaceDefinition,
+        spec: &Surface,
+        reference: &Reference,
+    ) -> Result<(), FlexaeroError> {
+        if self.panel.is_some() {
+            return Err(FlexaeroError::Invalid {
+                key: "aero.kind".into(),
+                reason: "a design change of a panel-method vehicle rebuilds the case \
+                         (Vehicle::build); update_surface covers the vortex lattice"
+                    .into(),
+            });
+        }
+        let geometry = build_geometry(definition, &self.mountings[k])?;
+        if let Some(f) = self.lattice.flexible.iter().position(|f| f.surface == k) {
+            let st = spec
+                .structure
+                .as_ref()
+                .ok_or_else(|| FlexaeroError::Invalid {
+                    key: format!("surface[{k}].structure"),
+                    reason: "is absent, but the vehicle's surface is flexible".into(),
+                })?;
+            let structure = build_structure(spec, &geometry)?;
+            let kind = transfer_kind(spec, st);
+            let flexible = &mut self.lattice.flexible[f];
+            flexible.transfer = kind.build(&geometry.mesh, &structure.beam.nodes)?;
+            flexible.beam = structure.beam.clone();
+            flexible.applied_loads = NodalLoads::zeros(structure.beam.nodes.len());
+            self.structures[f] = SurfaceStructure {
+                surface: k,
+                ..structure
+            };
+        }
+        self.lattice.meshes[k] = geometry.mesh.clone();
+        if k == 0 {
+            let d = &geometry.definition;
+            self.reference.area = reference.area_m2.unwrap_or(d.planform_area());
+            self.reference.chord = reference.chord_m.unwrap_or(d.mean_aerodynamic_chord());
+            self.reference.span = reference.span_m.unwrap_or(d.span);
+        }
+        self.surfaces[k] = geometry;
+        Ok(())
+    }
+
     /// True when a surface is mounted upside down (a race-car wing making downforce).
     pub fn has_inverted_surface(&self) -> bool {
         self.mountings.iter().any(|m| m.inverted)
@@ -177,15 +233,7 @@ impl Vehicle {
             let Some(st) = &spec.structure else { continue };
             let structure = build_structure(spec, geometry)?;
             let beam = structure.beam.clone();
-            let kind = match st.transfer {
-                TransferSpec::RigidLink => TransferKind::RigidLink,
-                TransferSpec::Rbf => TransferKind::Rbf {
-                    support_radius_m: st.rbf_support_radius_m.unwrap_or_else(|| {
-                        let extent = if spec.symmetric { 0.5 } else { 1.0 } * spec.span_m;
-                        DEFAULT_RBF_SUPPORT_SPANS * extent
-                    }),
-                },
-            };
+            let kind = transfer_kind(spec, st);
             let transfer = kind.build(&geometry.mesh, &beam.nodes)?;
             if panel {
                 let transfer = match kind {
@@ -258,10 +306,24 @@ impl Vehicle {
     }
 }
 
+/// The transfer scheme of a structural surface (`structure.transfer`, the RBF support radius
+/// defaulting to [`DEFAULT_RBF_SUPPORT_SPANS`] modelled spans).
+fn transfer_kind(spec: &Surface, st: &Structure) -> TransferKind {
+    match st.transfer {
+        TransferSpec::RigidLink => TransferKind::RigidLink,
+        TransferSpec::Rbf => TransferKind::Rbf {
+            support_radius_m: st.rbf_support_radius_m.unwrap_or_else(|| {
+                let extent = if spec.symmetric { 0.5 } else { 1.0 } * spec.span_m;
+                DEFAULT_RBF_SUPPORT_SPANS * extent
+            }),
+        },
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::case::{Spar, Surface};
+    use crate::case::Spar;
     use flexaero_struct::laminate::{LaminationParameters, PlyMaterial};
 
     fn skin_parameters(case: &mut Case) -> &mut Option<[f64; 4]> {

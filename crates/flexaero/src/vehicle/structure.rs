@@ -5,6 +5,7 @@
 
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
+use flexaero_couple::adjoint::SparLine;
 use flexaero_geom::LiftingSurface;
 use flexaero_struct::box_beam::{
     BoxBeamSection, BoxStrength, FoamCore, WallLaminate, WallStrength,
@@ -149,9 +150,13 @@ fn support_of(s: &Surface, st: &Structure, nodes: &[Vec3]) -> Support {
     }
 }
 
-/// The tubular spar of a surface: a node on the spar axis of every mesh column, outer radius
-/// (t/c)·c̄/2 with c̄ the element's mean chord, wall thickness from its B-spline at the element
-/// midpoint; clamped at the root (half span) or supported at y = 0 (full span).
+/// The tubular spar of a surface: a node on the spar line of every mesh column, outer radius
+/// (t/c)·c̄/2 with c̄ the element's mean column chord, wall thickness from its B-spline at the
+/// element midpoint; clamped at the root (half span) or supported at y = 0 (full span). The
+/// nodes and chords are those of the camber mesh through the spar line of
+/// [`flexaero_couple::adjoint::SparLine`] (node x_j = (1 − ξ) L_j + ξ T_j, chord |T_j − L_j|
+/// of column j's leading- and trailing-edge vertices), the same functions the coupled adjoint
+/// differentiates.
 pub fn build_tube_beam(
     s: &Surface,
     st: &Structure,
@@ -166,10 +171,18 @@ pub fn build_tube_beam(
         safety_factor: tube.material.safety_factor,
     };
     let sections = &geometry.sections;
-    let nodes: Vec<Vec3> = sections
-        .iter()
-        .map(|sec| sec.chord_point(tube.spar_chord_fraction))
+    let mesh = &geometry.mesh;
+    let spar = SparLine {
+        n_chord_nodes: mesh.n_chord_nodes,
+        n_span_nodes: mesh.n_span_nodes,
+        spar_chord_fraction: tube.spar_chord_fraction,
+    };
+    let nodes = spar.nodes(&mesh.vertices);
+    let thickness_to_chord: Vec<f64> = sections
+        .windows(2)
+        .map(|w| 0.5 * (w[0].thickness_to_chord + w[1].thickness_to_chord))
         .collect();
+    let radii = spar.radii(&mesh.vertices, &thickness_to_chord);
     let thickness = BSpline::new(tube.wall_thickness_m.len(), BSPLINE_DEGREE).map_err(|e| {
         FlexaeroError::Invalid {
             key: format!("surface '{}' structure.wall_thickness_m", s.name),
@@ -179,14 +192,12 @@ pub fn build_tube_beam(
     let elements = (0..nodes.len() - 1)
         .map(|e| {
             let (a, b) = (&sections[e], &sections[e + 1]);
-            let mean_chord = 0.5 * (a.chord + b.chord);
-            let tc = 0.5 * (a.thickness_to_chord + b.thickness_to_chord);
             let u_mid = 0.5 * (a.u + b.u);
             let twist = 0.5 * (a.twist + b.twist);
             BeamElement {
                 nodes: [e, e + 1],
                 section: TubeSection {
-                    outer_radius: 0.5 * tc * mean_chord,
+                    outer_radius: radii[e],
                     wall_thickness: thickness.evaluate(&tube.wall_thickness_m, u_mid),
                 },
                 material,

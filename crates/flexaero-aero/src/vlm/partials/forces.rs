@@ -115,6 +115,23 @@ impl VlmResidual {
         if w == Vec3::zeros() {
             return;
         }
+        self.force_rows(g, st, gamma, flow, model, k, [w], std::array::from_mut(s));
+    }
+
+    /// For each of the K weights w[r]: w[r] · ∂f_k/∂(derived quantities) into `s[r]`, with
+    /// one sweep of the segments' influence on bound midpoint k for all K rows.
+    #[allow(clippy::too_many_arguments)]
+    fn force_rows<const K: usize>(
+        &self,
+        g: &Geometry,
+        st: &super::sweep::Strengths,
+        gamma: &[f64],
+        flow: &CompressibleFlow,
+        model: ForceModel,
+        k: usize,
+        w: [Vec3; K],
+        s: &mut [Seeds; K],
+    ) {
         let nn = self.n_span_nodes;
         let ns = nn - 1;
         let (rho, b) = (flow.density, g.beta);
@@ -122,32 +139,46 @@ impl VlmResidual {
         let net = gamma[k] - if i > 0 { gamma[k - ns] } else { 0.0 };
         let (a, bb) = (i * nn + j, i * nn + j + 1);
         let l = g.ring[bb] - g.ring[a];
-        let u = l.cross(&w) * (rho * net);
+        let u = w.map(|w| l.cross(&w) * (rho * net));
         let vind = match model {
             ForceModel::KuttaJoukowski => {
-                let mut point = Vec3::zeros();
-                let vs = self.sweep(g, st, g.mid_s[k], stretch(u, b), Some(k), s, &mut point);
-                s.mid_s[k] += point;
-                s.beta -= u.x * vs.x / (b * b);
+                let mut point = [Vec3::zeros(); K];
+                let vs = self.sweep(
+                    g,
+                    st,
+                    g.mid_s[k],
+                    u.map(|u| stretch(u, b)),
+                    Some(k),
+                    s,
+                    &mut point,
+                );
+                for r in 0..K {
+                    s[r].mid_s[k] += point[r];
+                    s[r].beta -= u[r].x * vs.x / (b * b);
+                }
                 stretch(vs, b)
             }
             ForceModel::FreeStream => Vec3::zeros(),
         };
         let vt = flow.velocity() + vind;
-        let gnet = rho * w.dot(&vt.cross(&l));
-        s.gamma[k] += gnet;
-        if i > 0 {
-            s.gamma[k - ns] -= gnet;
+        for r in 0..K {
+            let seeds = &mut s[r];
+            let gnet = rho * w[r].dot(&vt.cross(&l));
+            seeds.gamma[k] += gnet;
+            if i > 0 {
+                seeds.gamma[k - ns] -= gnet;
+            }
+            let gl = w[r].cross(&vt) * (rho * net);
+            seeds.ring[bb] += gl;
+            seeds.ring[a] -= gl;
+            seeds.velocity += u[r];
         }
-        let gl = w.cross(&vt) * (rho * net);
-        s.ring[bb] += gl;
-        s.ring[a] -= gl;
-        s.velocity += u;
     }
 
     /// The full Jacobian of the panel forces, one row per force component: row 3k + c is
-    /// ∂f_k,c/∂(Γ, X, α, U). Each row costs one sweep of the segments' influence on bound
-    /// midpoint k, so the whole Jacobian costs about three [`Self::forces_vjp`]; rows run in
+    /// ∂f_k,c/∂(Γ, X, α, U). The three rows of panel k share one sweep of the segments'
+    /// influence on bound midpoint k (each kernel's gradient map applied to three seeds), so
+    /// the whole Jacobian costs little more than one [`Self::forces_vjp`]; panels run in
     /// parallel.
     pub fn forces_jacobian(
         &self,
@@ -159,10 +190,17 @@ impl VlmResidual {
         self.check(x, Some(gamma), flow)?;
         let g = self.geometry(x, flow);
         let st = self.strengths(gamma);
-        Ok(self.rows(&g, flow, 3 * self.n_panels(), |r, s| {
-            let mut w = Vec3::zeros();
-            w[r % 3] = 1.0;
-            self.force_row(&g, &st, gamma, flow, model, r / 3, w, s)
+        Ok(self.rows::<3, _>(&g, flow, self.n_panels(), |k, s| {
+            self.force_rows(
+                &g,
+                &st,
+                gamma,
+                flow,
+                model,
+                k,
+                [Vec3::x(), Vec3::y(), Vec3::z()],
+                s,
+            )
         }))
     }
 

@@ -351,6 +351,8 @@ struct Geometry {
     beta: f64,
     ring: Vec<Vec3>,
     ring_s: Vec<Vec3>,
+    /// The stretched ring vertices by component (for the sweep's vectorised loops).
+    ring_s_soa: [Vec<f64>; 3],
     colloc_s: Vec<Vec3>,
     mid_s: Vec<Vec3>,
     normal: Vec<Vec3>,
@@ -370,10 +372,13 @@ struct Seeds {
     span: Vec<f64>,
     chord: Vec<f64>,
     leg: Vec<f64>,
-    /// Point-to-vertex scratch of the sweep (not a seed).
-    scratch: Vec<(Vec3, f64)>,
+    /// Scratch of the sweep (not a seed).
+    scratch: sweep::SweepScratch,
     ring: Vec<Vec3>,
-    ring_s: Vec<Vec3>,
+    /// Seeds of the stretched ring vertices, by component.
+    ring_sx: Vec<f64>,
+    ring_sy: Vec<f64>,
+    ring_sz: Vec<f64>,
     colloc_s: Vec<Vec3>,
     mid_s: Vec<Vec3>,
     normal: Vec<Vec3>,
@@ -392,9 +397,11 @@ impl Seeds {
             span: vec![0.0; n_panels],
             chord: vec![0.0; n_chord * n_span_nodes],
             leg: vec![0.0; n_span_nodes],
-            scratch: Vec::with_capacity(n_ring),
+            scratch: sweep::SweepScratch::default(),
             ring: vec![Vec3::zeros(); n_ring],
-            ring_s: vec![Vec3::zeros(); n_ring],
+            ring_sx: vec![0.0; n_ring],
+            ring_sy: vec![0.0; n_ring],
+            ring_sz: vec![0.0; n_ring],
             colloc_s: vec![Vec3::zeros(); n_panels],
             mid_s: vec![Vec3::zeros(); n_panels],
             normal: vec![Vec3::zeros(); n_panels],
@@ -417,7 +424,9 @@ impl Seeds {
         adds(&mut self.chord, &o.chord);
         adds(&mut self.leg, &o.leg);
         addv(&mut self.ring, &o.ring);
-        addv(&mut self.ring_s, &o.ring_s);
+        adds(&mut self.ring_sx, &o.ring_sx);
+        adds(&mut self.ring_sy, &o.ring_sy);
+        adds(&mut self.ring_sz, &o.ring_sz);
         addv(&mut self.colloc_s, &o.colloc_s);
         addv(&mut self.mid_s, &o.mid_s);
         addv(&mut self.normal, &o.normal);
@@ -429,19 +438,85 @@ impl Seeds {
     }
 }
 
-const MIRROR: Vec3 = Vec3::new(1.0, -1.0, 1.0);
-
 /// Fixed number of row chunks of the parallel loops (independent of the thread count, so the
 /// order of the floating-point sums, and hence the result, is the same on every machine).
 const CHUNKS: usize = 16;
 /// Below this many rows the loops run on the calling thread.
 const SEQUENTIAL_BELOW: usize = 64;
 
+/// A ring vertex relative to the evaluation point, r = P − A, with |r| and 1/|r|.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Relative {
+    /// r = P − A.
+    pub r: Vec3,
+    /// |r|.
+    pub norm: f64,
+    /// 1/|r| (infinite at r = 0, where the kernels return zero).
+    pub inv_norm: f64,
+}
+
+impl Relative {
+    /// r with its norm and inverse norm.
+    #[cfg(test)]
+    pub fn new(r: Vec3) -> Self {
+        let norm = r.norm();
+        Self {
+            r,
+            norm,
+            inv_norm: 1.0 / norm,
+        }
+    }
+}
+
+/// The velocity of one vortex segment per unit circulation (times 4π) at a point and the
+/// gradient of w·v with respect to the segment's two relative positions, as a linear map of
+/// the seed w: ∂(w·v)/∂r₁ = q₁ × w + p₁ (c·w), ∂(w·v)/∂r₂ = q₂ × w + p₂ (c·w). The map is
+/// built once per (point, segment) and applied to any number of seeds (one per adjoint row:
+/// the three force components of a bound midpoint share one sweep).
+#[derive(Debug, Clone, Copy)]
+pub(super) struct KernelGradient {
+    /// Velocity per unit circulation times 4π.
+    pub v: Vec3,
+    c: Vec3,
+    q1: Vec3,
+    p1: Vec3,
+    q2: Vec3,
+    p2: Vec3,
+}
+
+impl KernelGradient {
+    pub(super) const ZERO: Self = Self {
+        v: Vec3::new(0.0, 0.0, 0.0),
+        c: Vec3::new(0.0, 0.0, 0.0),
+        q1: Vec3::new(0.0, 0.0, 0.0),
+        p1: Vec3::new(0.0, 0.0, 0.0),
+        q2: Vec3::new(0.0, 0.0, 0.0),
+        p2: Vec3::new(0.0, 0.0, 0.0),
+    };
+
+    /// v, c, q1, p1, q2, p2.
+    pub(super) fn parts(&self) -> [Vec3; 6] {
+        [self.v, self.c, self.q1, self.p1, self.q2, self.p2]
+    }
+
+    /// (∂(w·v)/∂r₁, ∂(w·v)/∂r₂) for the seed w.
+    #[inline(always)]
+    pub fn apply(&self, w: Vec3) -> (Vec3, Vec3) {
+        let wc = self.c.dot(&w);
+        (
+            self.q1.cross(&w) + self.p1 * wc,
+            self.q2.cross(&w) + self.p2 * wc,
+        )
+    }
+}
+
 /// Velocity per unit circulation times 4π of segment A→B at P, δ = 0 (Katz & Plotkin
 /// eq. 10.115) and the gradients of w·v with respect to r1 = P − A and r2 = P − B:
 /// ∂(w·c)/∂r1 = r2 × w, ∂(w·c)/∂r2 = w × r1, ∂|c|²/∂r1 = 2 r2 × c, ∂|c|²/∂r2 = 2 c × r1,
 /// ∂D/∂r1 = r1/|r1| − r2/|r2| − r2/|r1| + (r1·r2) r1/|r1|³ (and symmetrically), with
-/// c = r1 × r2, D = (r1 − r2)·(r1/|r1| − r2/|r2|), v = c D/|c|².
+/// c = r1 × r2, D = (r1 − r2)·(r1/|r1| − r2/|r2|), v = c D/|c|²; so, with a = D/|c|²,
+/// ∂(w·v)/∂r1 = a r2 × w + (∂D/∂r1/|c|² − 2 a (r2 × c)/|c|²)(c·w) and
+/// ∂(w·v)/∂r2 = −a r1 × w + (∂D/∂r2/|c|² − 2 a (c × r1)/|c|²)(c·w) ([`KernelGradient`]).
 ///
 /// On the line of the segment (sin² ∠(r1, r2) < [`ON_LINE_SIN_SQ`]) the velocity is zero.
 /// Outside the segment (r1·e and r2·e of one sign, e = (r1 − r2)/L) the field is smooth with
@@ -449,68 +524,82 @@ const SEQUENTIAL_BELOW: usize = 64;
 /// ρ = δP − (1 − s1/L) δA − (s1/L) δB the offset from the (moved) line, so the gradients are
 /// ∂/∂r1 = κ (1 − s1/L) (w × e), ∂/∂r2 = κ (s1/L) (w × e) (collinear bound segments of a
 /// straight wing). Inside the segment (the own bound segment) the gradients are zero.
-/// `n1`, `n2` are |r1|, |r2| (precomputed per vertex by the sweep).
+/// r1, r2 come with their norms and inverse norms, computed once per vertex by the sweep.
 #[inline(always)]
-fn segment_kernel(r1: Vec3, n1: f64, r2: Vec3, n2: f64, w: Vec3) -> (Vec3, Vec3, Vec3) {
+pub(super) fn segment_kernel(p1: &Relative, p2: &Relative) -> KernelGradient {
+    let (r1, n1, i1) = (p1.r, p1.norm, p1.inv_norm);
+    let (r2, n2, i2) = (p2.r, p2.norm, p2.inv_norm);
     let c = r1.cross(&r2);
     let c2 = c.norm_squared();
     if n1 == 0.0 || n2 == 0.0 {
-        return (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        return KernelGradient::ZERO;
     }
     if c2 < ON_LINE_SIN_SQ * (n1 * n2).powi(2) {
-        return segment_on_line(r1, r2, w);
+        return segment_on_line(r1, r2);
     }
-    let (i1, i2) = (1.0 / n1, 1.0 / n2);
     let ic2 = 1.0 / c2;
     let dot = r1.dot(&r2);
     let d = n1 + n2 - dot * (i1 + i2);
-    let v = c * (d * ic2);
-    let wc = w.dot(&c);
+    let a = d * ic2;
     let dd1 = r1 * (i1 + dot * i1 * i1 * i1) - r2 * (i1 + i2);
     let dd2 = r2 * (i2 + dot * i2 * i2 * i2) - r1 * (i1 + i2);
-    let k2 = 2.0 * wc * d * ic2 * ic2;
-    let g1 = (r2.cross(&w) * d + dd1 * wc) * ic2 - r2.cross(&c) * k2;
-    let g2 = (w.cross(&r1) * d + dd2 * wc) * ic2 - c.cross(&r1) * k2;
-    (v, g1, g2)
+    let k2 = 2.0 * a * ic2;
+    KernelGradient {
+        v: c * a,
+        c,
+        q1: r2 * a,
+        p1: dd1 * ic2 - r2.cross(&c) * k2,
+        q2: -r1 * a,
+        p2: dd2 * ic2 - c.cross(&r1) * k2,
+    }
 }
 
-/// The on-line branch of [`segment_kernel`] (see there).
+/// The on-line branch of [`segment_kernel`] (see there): w × e = −e × w.
 #[cold]
-fn segment_on_line(r1: Vec3, r2: Vec3, w: Vec3) -> (Vec3, Vec3, Vec3) {
+fn segment_on_line(r1: Vec3, r2: Vec3) -> KernelGradient {
     let r0 = r1 - r2;
     let l = r0.norm();
     if l == 0.0 {
-        return (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        return KernelGradient::ZERO;
     }
     let e = r0 / l;
     let (s1, s2) = (r1.dot(&e), r2.dot(&e));
     if s1 * s2 <= 0.0 {
-        return (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        return KernelGradient::ZERO;
     }
     let kappa = 0.5 * s1.signum() * (1.0 / (s2 * s2) - 1.0 / (s1 * s1));
-    let g = w.cross(&e) * kappa;
-    (Vec3::zeros(), g * (1.0 - s1 / l), g * (s1 / l))
+    KernelGradient {
+        q1: e * (-kappa * (1.0 - s1 / l)),
+        q2: e * (-kappa * (s1 / l)),
+        ..KernelGradient::ZERO
+    }
 }
 
 /// Semi-infinite line from A along the unit vector d, δ = 0: 4π v = (d × r)(1 + d·r/|r|)/|d × r|²,
 /// r = P − A, and the gradients of w·v with respect to r and d:
 /// ∂(w·c)/∂r = w × d, ∂(w·c)/∂d = r × w, ∂|c|²/∂r = 2 c × d, ∂|c|²/∂d = 2 r × c,
-/// ∂e/∂r = d/|r| − (d·r) r/|r|³, ∂e/∂d = r/|r|, with c = d × r, e = 1 + d·r/|r|.
+/// ∂e/∂r = d/|r| − (d·r) r/|r|³, ∂e/∂d = r/|r|, with c = d × r, e = 1 + d·r/|r|; as a
+/// [`KernelGradient`] whose first output is ∂/∂r and second ∂/∂d.
 #[inline(always)]
-fn leg_kernel(r: Vec3, n: f64, d: Vec3, w: Vec3) -> (Vec3, Vec3, Vec3) {
+pub(super) fn leg_kernel(p: &Relative, d: Vec3) -> KernelGradient {
+    let (r, n) = (p.r, p.norm);
     let c = d.cross(&r);
     let c2 = c.norm_squared();
     if n == 0.0 || c2 < ON_LINE_SIN_SQ * n * n {
-        return (Vec3::zeros(), Vec3::zeros(), Vec3::zeros());
+        return KernelGradient::ZERO;
     }
     let dr = d.dot(&r);
     let e = 1.0 + dr / n;
-    let v = c * (e / c2);
-    let wc = w.dot(&c);
-    let gr = (w.cross(&d) * e + (d / n - r * (dr / (n * n * n))) * wc) / c2
-        - c.cross(&d) * (2.0 * wc * e / (c2 * c2));
-    let gd = (r.cross(&w) * e + r * (wc / n)) / c2 - r.cross(&c) * (2.0 * wc * e / (c2 * c2));
-    (v, gr, gd)
+    let a = e / c2;
+    let k2 = 2.0 * a / c2;
+    KernelGradient {
+        v: c * a,
+        c,
+        q1: -d * a,
+        p1: (d / n - r * (dr / (n * n * n))) / c2 - c.cross(&d) * k2,
+        q2: r * a,
+        p2: r / (n * c2) - r.cross(&c) * k2,
+    }
 }
 
 /// (p_x/β, p_y, p_z): the Prandtl–Glauert stretch S, which is also its own transpose acting
@@ -627,7 +716,8 @@ impl VlmResidual {
                 });
             }
         }
-        let ring_s = ring.iter().map(|r| stretch(*r, beta)).collect();
+        let ring_s: Vec<Vec3> = ring.iter().map(|r| stretch(*r, beta)).collect();
+        let ring_s_soa = [0, 1, 2].map(|c| ring_s.iter().map(|r| r[c]).collect());
         let n = nc * ns;
         let mut colloc_s = Vec::with_capacity(n);
         let mut mid_s = Vec::with_capacity(n);
@@ -657,6 +747,7 @@ impl VlmResidual {
             beta,
             ring,
             ring_s,
+            ring_s_soa,
             colloc_s,
             mid_s,
             normal,
@@ -708,13 +799,20 @@ impl VlmResidual {
         let n = self.n_panels();
         let mut beta_bar = s.beta;
         let mut ring = s.ring;
-        for (q, rs) in s.ring_s.iter().enumerate() {
-            ring[q] += stretch(*rs, b);
+        for (q, r) in ring.iter_mut().enumerate() {
+            let rs = Vec3::new(s.ring_sx[q], s.ring_sy[q], s.ring_sz[q]);
+            *r += stretch(rs, b);
             beta_bar -= rs.x * g.ring_s[q].x / b;
         }
         let mut colloc = vec![Vec3::zeros(); n];
         let mut normal = s.normal;
+        let zero = Vec3::zeros();
         for k in 0..n {
+            // A row's seeds are sparse (one point's collocation or midpoint); zeros add
+            // nothing.
+            if s.mid_s[k] == zero && s.colloc_s[k] == zero && s.normal_eff[k] == zero {
+                continue;
+            }
             let (i, j) = (k / ns, k % ns);
             let ms = s.mid_s[k];
             let mb = stretch(ms, b) * 0.5;
@@ -767,9 +865,13 @@ impl VlmResidual {
                 }
             }
         }
+        let zero = Vec3::zeros();
         for i in 0..nc {
             for j in 0..ns {
                 let k = i * ns + j;
+                if colloc[k] == zero && normal[k] == zero {
+                    continue;
+                }
                 let (i00, i01, i10, i11) = (
                     i * nn + j,
                     i * nn + j + 1,
@@ -928,9 +1030,17 @@ impl VlmResidual {
             return;
         }
         let ne = g.normal_eff[k];
-        let mut point = Vec3::zeros();
-        let vt = self.sweep(g, st, g.colloc_s[k], ne * pk, None, s, &mut point);
-        s.colloc_s[k] += point;
+        let mut point = [Vec3::zeros()];
+        let vt = self.sweep(
+            g,
+            st,
+            g.colloc_s[k],
+            [ne * pk],
+            None,
+            std::array::from_mut(s),
+            &mut point,
+        );
+        s.colloc_s[k] += point[0];
         s.normal_eff[k] += vt * pk;
         s.normal[k] += vinf * pk;
         s.velocity += g.normal[k] * pk;
@@ -951,14 +1061,15 @@ impl VlmResidual {
         let g = self.geometry(x, flow);
         let st = self.strengths(gamma);
         let vinf = flow.velocity();
-        Ok(self.rows(&g, flow, self.n_panels(), |k, s| {
+        Ok(self.rows::<1, _>(&g, flow, self.n_panels(), |k, [s]| {
             self.residual_row(&g, &st, vinf, k, 1.0, s)
         }))
     }
 
-    /// `row(r, seeds)` for each r in 0..count on its own seeds, finished into one gradient per
-    /// row, in parallel (each row's result is independent of the scheduling).
-    fn rows<F>(
+    /// `row(r, seeds)` for each r in 0..count on K seeds of its own, each finished into one
+    /// gradient (rows K r .. K r + K of the result), in parallel (each row's result is
+    /// independent of the scheduling).
+    fn rows<const K: usize, F>(
         &self,
         g: &Geometry,
         flow: &CompressibleFlow,
@@ -966,17 +1077,20 @@ impl VlmResidual {
         row: F,
     ) -> Vec<FlowGradient>
     where
-        F: Fn(usize, &mut Seeds) + Sync,
+        F: Fn(usize, &mut [Seeds; K]) + Sync,
     {
         let (n, nn, n_ring) = (self.n_panels(), self.n_span_nodes, g.ring.len());
-        (0..count)
+        let per_row: Vec<[FlowGradient; K]> = (0..count)
             .into_par_iter()
-            .map(|r| {
-                let mut s = Seeds::zeros(n, n_ring, nn);
+            .map_init(sweep::SweepScratch::default, |scratch, r| {
+                let mut s: [Seeds; K] = std::array::from_fn(|_| Seeds::zeros(n, n_ring, nn));
+                std::mem::swap(&mut s[0].scratch, scratch);
                 row(r, &mut s);
-                self.finish(g, flow, s)
+                std::mem::swap(&mut s[0].scratch, scratch);
+                s.map(|s| self.finish(g, flow, s))
             })
-            .collect()
+            .collect();
+        per_row.into_iter().flatten().collect()
     }
 
     // ----- The first slice's incompressible API (thin wrappers) -----

@@ -226,10 +226,12 @@ fn segment_kernel_gradient_on_the_line_extension_matches_central_differences() {
         let p = a + (b - a) * t;
         let value = |p: Vec3, a: Vec3, b: Vec3| {
             let (r1, r2) = (p - a, p - b);
-            w.dot(&segment_kernel(r1, r1.norm(), r2, r2.norm(), Vec3::zeros()).0)
+            w.dot(&segment_kernel(&Relative::new(r1), &Relative::new(r2)).v)
         };
         let (r1, r2) = (p - a, p - b);
-        let (v, g1, g2) = segment_kernel(r1, r1.norm(), r2, r2.norm(), w);
+        let k = segment_kernel(&Relative::new(r1), &Relative::new(r2));
+        let v = k.v;
+        let (g1, g2) = k.apply(w);
         assert_eq!(v, Vec3::zeros());
         let scale = (g1 + g2).amax().max(g1.amax()).max(g2.amax());
         assert!(scale > 0.1, "the gradient on the line is not zero: {scale}");
@@ -249,6 +251,88 @@ fn segment_kernel_gradient_on_the_line_extension_matches_central_differences() {
                     (an - fd).abs() < 1e-6 * scale,
                     "t {t} {what}[{c}]: {an} vs {fd}"
                 );
+            }
+        }
+    }
+}
+
+/// A flat, straight, untwisted rectangular wing: every bound midpoint lies on the extension of
+/// its row's other bound segments, so the sweep's on-line lanes are exercised.
+fn flat_mesh(symmetric: bool) -> SurfaceMesh {
+    let (nc, ns) = (3, 7);
+    let mut vertices = Vec::new();
+    for i in 0..nc {
+        for j in 0..ns {
+            vertices.push(Vec3::new(0.5 * i as f64, 0.2 + 0.6 * j as f64, 0.0));
+        }
+    }
+    SurfaceMesh {
+        name: "flat".into(),
+        vertices,
+        n_chord_nodes: nc,
+        n_span_nodes: ns,
+        symmetric,
+    }
+}
+
+/// Every seed a sweep writes, as one list of f64.
+fn seed_bits(s: &Seeds, p_bar: Vec3, v: Vec3) -> Vec<f64> {
+    let mut out = Vec::new();
+    for part in [
+        &s.span, &s.chord, &s.leg, &s.ring_sx, &s.ring_sy, &s.ring_sz,
+    ] {
+        out.extend_from_slice(part);
+    }
+    out.extend([
+        s.wake.x, s.wake.y, s.wake.z, p_bar.x, p_bar.y, p_bar.z, v.x, v.y, v.z,
+    ]);
+    out
+}
+
+/// The reverse sweep of every build this CPU runs (the dispatched one among them) gives the
+/// bits of the portable build, for three seeds at once, at collocation points and at bound
+/// midpoints (own segment left out), on a swept, cambered, mirrored wing and on a flat
+/// straight one (on-line lanes), including a row whose length is not a multiple of the lane
+/// count.
+#[test]
+fn sweeps_of_every_build_equal_the_portable_build_bit_for_bit() {
+    use crate::vlm::aic::{KernelBuild, assert_same_bits, builds_under_test};
+    let builds = builds_under_test("residual sweep");
+    let compressible = CompressibleFlow::from(flow());
+    for m in [mesh(true), mesh(false), flat_mesh(true)] {
+        let model = VlmResidual::new(&m).unwrap();
+        let g = model.geometry(&m.vertices, &compressible);
+        let n = model.n_panels();
+        let gamma: Vec<f64> = (0..n).map(|k| 0.3 + 0.1 * (k as f64).sin()).collect();
+        let st = model.strengths(&gamma);
+        let w = [
+            Vec3::new(0.3, -0.2, 1.0),
+            Vec3::new(-1.0, 0.5, 0.2),
+            Vec3::new(0.1, 0.9, -0.4),
+        ];
+        for k in 0..n {
+            for (point, skip) in [(g.colloc_s[k], None), (g.mid_s[k], Some(k))] {
+                let run = |build: KernelBuild| {
+                    let mut s: [Seeds; 3] =
+                        std::array::from_fn(|_| Seeds::zeros(n, g.ring.len(), m.n_span_nodes));
+                    let mut p_bar = [Vec3::zeros(); 3];
+                    // SAFETY: `builds_under_test` lists only builds this CPU runs.
+                    let v = unsafe {
+                        model.sweep_in(build, &g, &st, point, w, skip, &mut s, &mut p_bar)
+                    };
+                    (0..3)
+                        .flat_map(|r| seed_bits(&s[r], p_bar[r], v))
+                        .collect::<Vec<_>>()
+                };
+                let portable = run(KernelBuild::Baseline);
+                assert!(portable.iter().any(|x| *x != 0.0));
+                for &build in &builds {
+                    assert_same_bits(
+                        &run(build),
+                        &portable,
+                        &format!("{build:?} sweep, mesh {}, point {k}, skip {skip:?}", m.name),
+                    );
+                }
             }
         }
     }

@@ -31,7 +31,7 @@ use crate::case::{Case, StudyTable};
 use crate::results::{ScratchFile, scratch_path};
 use crate::studies::static_study::{StaticOutput, analyse_case};
 use crate::study::{Outcome, ResultFile, ResultsFolder, Scalar, Study, StudyJob, StudyOutput};
-pub use problem::{AerostructuralProblem, DesignFunctions};
+pub use problem::{AerostructuralProblem, DESIGN_TOLERANCE, DesignFunctions, DesignStop};
 pub use report::OptimisationRecord;
 pub use run::{
     OPTIMISATION_JSON, OPTIMISATION_TABLE, OPTIMUM_CASE, OptimisationOutcome, comparison_markdown,
@@ -40,6 +40,13 @@ pub use settings::{FunctionKind, OptimisationSettings, VariableKind};
 
 /// The optimisation study.
 pub struct OptimisationStudy;
+
+/// How the driver's run ended: by its own test, or stopped by a design outside the model
+/// (with the last design recorded before it and this run's number of evaluations).
+enum Ended {
+    Driver(flexaero_opt::OptimizationResult),
+    Stopped(DesignStop, Option<(flexaero_opt::IterationRecord, usize)>),
+}
 
 /// A finished optimisation: the outcome, the case at the optimum, the production analyses of
 /// both designs and the recorded history.
@@ -104,28 +111,86 @@ impl Study for OptimisationStudy {
             });
         }
         let start = Instant::now();
-        let result = run::optimise(&mut problem, &x0, live.path(), job.restart)?;
+        let ended = match run::optimise(&mut problem, &x0, live.path(), job.restart) {
+            Ok(result) => Ended::Driver(result),
+            // A design outside the model (its coupled solution or adjoint did not converge)
+            // stopped the driver: an outcome, reported at the last design recorded before it.
+            Err(_) if problem.stopped.is_some() => {
+                let entries = flexaero_opt::read_history(live.path())?.entries;
+                let last = entries.last().map(|e| {
+                    let this_run = entries.iter().filter(|o| o.run == e.run).count();
+                    (e.record.clone(), this_run)
+                });
+                Ended::Stopped(problem.stopped.clone().expect("checked"), last)
+            }
+            Err(e) => return Err(e),
+        };
         let wall = start.elapsed().as_secs_f64();
+        let (x, status, converged, evaluations, objective, max_violation, stop_reason) =
+            match &ended {
+                Ended::Driver(r) => (
+                    r.x.clone(),
+                    run::status_text(&r.status),
+                    r.status.is_converged(),
+                    r.iterations,
+                    r.objective,
+                    r.max_violation,
+                    None,
+                ),
+                Ended::Stopped(stop, last) => {
+                    let reason = format!(
+                        "stopped at the design [{}]: {}",
+                        stop.x
+                            .iter()
+                            .map(|v| format!("{v}"))
+                            .collect::<Vec<_>>()
+                            .join(", "),
+                        stop.reason
+                    );
+                    let (x, objective, max_violation, evaluations) = match last {
+                        Some((r, n)) => (r.x.clone(), r.objective, r.max_violation, *n),
+                        None => (x0.clone(), f64::NAN, f64::NAN, 0),
+                    };
+                    (
+                        x,
+                        reason.clone(),
+                        false,
+                        evaluations,
+                        objective,
+                        max_violation,
+                        Some(reason),
+                    )
+                }
+            };
         let base_f = problem.functions(&baseline_x, false)?;
-        let opt_f = problem.functions(&result.x, false)?;
+        let opt_f = problem.functions(&x, false)?;
+        // An optimum beyond the linear model's range is not a result.
+        let (status, converged, stop_reason) = match (&opt_f.outside_model, stop_reason) {
+            (Some(why), None) => {
+                let reason = format!("the optimum lies {why}");
+                (reason.clone(), false, Some(reason))
+            }
+            (_, stop) => (status, converged, stop),
+        };
         let outcome = OptimisationOutcome {
             case: case.case.name.clone(),
             algorithm: run::driver_options(&problem).algorithm.name().to_string(),
-            status: run::status_text(&result.status),
-            converged: result.status.is_converged(),
-            evaluations: result.iterations,
+            status,
+            converged,
+            evaluations,
             wall_time_s: wall,
             fixed_weight: problem.fixed_weight(),
             restarted: job.restart,
             variables: problem.variables().iter().map(|v| v.name.clone()).collect(),
             baseline_x: baseline_x.clone(),
-            optimum_x: result.x.clone(),
-            objective: result.objective,
-            max_violation: result.max_violation,
-            comparison: run::comparison(&problem, &baseline_x, &base_f, &result.x, &opt_f),
+            optimum_x: x.clone(),
+            objective,
+            max_violation,
+            stop_reason,
+            comparison: run::comparison(&problem, &baseline_x, &base_f, &x, &opt_f),
         };
         let static_case = |c: &Case| c.with_study(StudyTable::default());
-        let optimum_case = problem.case_at(&result.x)?;
+        let optimum_case = problem.case_at(&x)?;
         Ok(OptimisationOutput {
             outcome,
             baseline: analyse_case(&static_case(case), job.base_dir)?,

@@ -1,22 +1,49 @@
-//! The aerostructural design problem of a case: design variables applied to the case, the
-//! coupled solution and its adjoint, and every objective and constraint with its exact
-//! gradient (flexaero-opt's [`Problem`]).
+//! The aerostructural design problem of a case: design variables applied to the vehicle in
+//! place, the production static analysis of each design and its coupled adjoint, and every
+//! objective and constraint with its exact gradient (flexaero-opt's [`Problem`]).
+//!
+//! **One path.** The vehicle is built once ([`Vehicle::build`]: the case validated once, the
+//! airfoil read once). A design changes the surface's planform definition, the flight
+//! condition and the spar's wall thicknesses, and [`Vehicle::update_surface`] rebuilds what
+//! they touch (geometry, lattice mesh, tube beam, rigid link, reference area). Each design is
+//! analysed by the production [`StaticAnalysis`] — the vortex lattice, rigid link and beam
+//! solver of `flexaero run` — and its values are the production summary's (lift, Trefftz
+//! induced drag, strip viscous drag, spar mass, KS failure, tip deflection). The adjoint
+//! ([`flexaero_couple::adjoint`]) linearises that same converged state, so the gradients are
+//! those of the functions reported.
+//!
+//! **Outcomes.** A design whose coupled solution does not converge, or whose adjoint does not,
+//! stops the driver; the study reports it as a not-converged outcome with the design, the
+//! status and the residual history ([`DesignStop`]), not as an error. A trial design whose
+//! converged equilibrium exceeds the linear model's rotation limit is evaluated (the driver's
+//! trial points are not results); an optimum beyond it is a not-converged outcome.
 
 use std::f64::consts::PI;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
-use flexaero_couple::adjoint::{AdjointFunction, CoupledResidual, CoupledState, TotalDerivatives};
+use flexaero_couple::adjoint::{
+    AdjointFunction, AdjointStats, CoupledResidual, DesignInputs, TotalDerivatives,
+};
+use flexaero_couple::{CouplingSettings, CouplingStatus, DivergenceReason};
 use flexaero_geom::{MeshSensitivities, SurfaceDefinition};
 use flexaero_opt::{Constraint, Evaluation, Problem, Variable};
+use rayon::prelude::*;
 
 use super::quantity::Quantity;
 use super::settings::{FunctionKind, OptimisationSettings, Sense, VariableKind};
 use crate::FlexaeroError;
+use crate::analysis::{StaticAnalysis, StaticResult, coupling_settings};
 use crate::case::{AeroKind, Case, Spar, StructureKind, TransferSpec};
 use crate::vehicle::{BSPLINE_DEGREE, FlightCondition, Vehicle};
 use flexaero_core::constants::STANDARD_GRAVITY as GRAVITY;
+
+/// Relative tolerance every design's coupled solution is converged to, whatever the case's
+/// `[coupling] tolerance` (which applies to analyses): the adjoint linearises the converged
+/// state, so the gradients are those of the values reported only as far as the state is
+/// converged.
+pub const DESIGN_TOLERANCE: f64 = 1e-12;
 
 /// One optimiser variable: a member of a design-variable family.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -49,6 +76,12 @@ pub struct DesignFunctions {
     pub lift_n: f64,
     /// Spar mass [kg].
     pub mass_kg: f64,
+    /// Work of this evaluation: the primal passes, the linearisation and every adjoint.
+    pub work: AdjointStats,
+    /// Set when the design's equilibrium lies beyond the linear model's rotation limit
+    /// ([`flexaero_couple::static_aeroelastic::MAX_ROTATION`]): the values are the model's,
+    /// but no analysis would accept the design as a result.
+    pub outside_model: Option<String>,
 }
 
 impl DesignFunctions {
@@ -58,11 +91,22 @@ impl DesignFunctions {
     }
 }
 
+/// Why the driver was stopped at a design: its coupled solution or its adjoint did not
+/// converge.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignStop {
+    /// The design (physical variables).
+    pub x: Vec<f64>,
+    /// What did not converge and how it ended, in words.
+    pub reason: String,
+    /// Relative residual at each iteration of the solve that did not converge.
+    pub residual_history: Vec<f64>,
+}
+
 /// The aerostructural optimisation problem of a case with an `[optimisation]` section.
 #[derive(Debug, Clone)]
 pub struct AerostructuralProblem {
     case: Case,
-    base_dir: PathBuf,
     spec: OptimisationSettings,
     slots: Vec<DesignSlot>,
     variables: Vec<Variable>,
@@ -70,11 +114,39 @@ pub struct AerostructuralProblem {
     rows: Vec<ConstraintRow>,
     fixed_weight: f64,
     objective_scale: f64,
+    model: DesignModel,
     /// Functions at the last evaluated design.
     pub last: Option<DesignFunctions>,
+    /// Set when a design stopped the driver (its evaluation returned an error naming it).
+    pub stopped: Option<DesignStop>,
     /// Compute the gradient of every function, not only of those the objective and the
     /// constraints use (one adjoint each; for verification and reports). Default false.
     pub gradients_of_all: bool,
+    /// Start each design's coupled solution from the last converged design's displacements
+    /// (the same equilibrium to [`DESIGN_TOLERANCE`], in fewer passes). Default true; false
+    /// starts every design from the undeformed shape (so that an evaluation's cost does not
+    /// depend on the one before, as in the benchmarks).
+    pub warm_start: bool,
+}
+
+/// The model of the problem, built once from the case and updated in place per design.
+#[derive(Debug, Clone)]
+struct DesignModel {
+    /// The vehicle at the last evaluated design.
+    vehicle: Vehicle,
+    /// The baseline planform (its airfoil read once).
+    definition: SurfaceDefinition,
+    /// The baseline flight condition.
+    flight: FlightCondition,
+    /// The coupled residual of surface 0 on its tube (its beam template refreshed per design).
+    residual: CoupledResidual,
+    /// The production solver's settings, at [`DESIGN_TOLERANCE`].
+    settings: CouplingSettings,
+    /// The wall-thickness B-spline.
+    thickness_spline: BSpline,
+    /// The beam displacements of the last converged design, where the next design's coupled
+    /// solution starts.
+    warm: Option<Vec<flexaero_struct::NodalDisplacements>>,
 }
 
 fn unsupported(key: &str, reason: &str) -> FlexaeroError {
@@ -171,7 +243,6 @@ impl AerostructuralProblem {
         spec: &OptimisationSettings,
         base_dir: &Path,
     ) -> Result<Self, FlexaeroError> {
-        case.validate()?;
         let spec = spec.clone();
         let slots = design_slots(case, &spec)?;
         let variables = slots
@@ -227,9 +298,9 @@ impl AerostructuralProblem {
                 });
             }
         }
+        let model = DesignModel::new(case, base_dir)?;
         let mut problem = Self {
             case: case.clone(),
-            base_dir: base_dir.to_path_buf(),
             spec,
             slots,
             variables,
@@ -237,8 +308,11 @@ impl AerostructuralProblem {
             rows,
             fixed_weight: 0.0,
             objective_scale: 1.0,
+            model,
             last: None,
+            stopped: None,
             gradients_of_all: false,
+            warm_start: true,
         };
         problem.fixed_weight = problem.spec.fixed_weight_n.unwrap_or(0.0);
         let x0 = problem.baseline();
@@ -326,16 +400,188 @@ impl AerostructuralProblem {
         }
     }
 
-    /// Every function at the design `x`, with gradients when `need_gradients`.
+    /// Every function at the design `x`, with gradients when `need_gradients`: the vehicle
+    /// updated in place, the production analysis, the adjoint of its converged state. A
+    /// design whose coupled solution or adjoint does not converge is an error naming it, and
+    /// sets [`Self::stopped`].
     pub fn functions(
-        &self,
+        &mut self,
         x: &[f64],
         need_gradients: bool,
     ) -> Result<DesignFunctions, FlexaeroError> {
-        let case = self.case_at(x)?;
-        let vehicle = Vehicle::build(&case, &self.base_dir)?;
+        let case = self.case_at_unchecked(x);
+        let flight = self.model.apply(&case, &self.slots, x)?;
+        let initial = self.model.warm.as_deref().filter(|_| self.warm_start);
+        let result = StaticAnalysis::new(&self.model.vehicle, self.model.settings)?.solve_from(
+            &self.model.vehicle,
+            &flight,
+            initial,
+        )?;
+        // A trial design past the linear model's rotation limit is still a converged solution
+        // of the model (the driver's trial points are not results); only the optimum is judged
+        // against the limit (`DesignFunctions::outside_model`).
+        let outside_model = match result.solution.status() {
+            CouplingStatus::Diverged {
+                reason: DivergenceReason::RotationLimit { .. },
+                ..
+            } => Some(result.solution.status().describe()),
+            _ => None,
+        };
+        if !result.summary.converged && outside_model.is_none() {
+            return Err(self.stop(
+                x,
+                format!(
+                    "the coupled solution at this design ended {} after {} passes",
+                    result.solution.status().describe(),
+                    result.summary.coupling_iterations
+                ),
+                result.summary.residual_history.clone(),
+            ));
+        }
+        if result.summary.converged {
+            self.model.warm = Some(result.solution.displacements().to_vec());
+        }
+        match evaluate_design(self, &case, &flight, &result, need_gradients)? {
+            Ok(functions) => Ok(DesignFunctions {
+                outside_model,
+                ..functions
+            }),
+            Err((reason, history)) => Err(self.stop(x, reason, history)),
+        }
+    }
+
+    /// Records why the design `x` stops the driver and returns the error that stops it.
+    fn stop(&mut self, x: &[f64], reason: String, residual_history: Vec<f64>) -> FlexaeroError {
+        let error = FlexaeroError::Invalid {
+            key: "coupling".into(),
+            reason: format!(
+                "{reason} (last relative residuals, newest first: {})",
+                residual_history
+                    .iter()
+                    .rev()
+                    .take(5)
+                    .map(|r| format!("{r:.2e}"))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        };
+        self.stopped = Some(DesignStop {
+            x: x.to_vec(),
+            reason,
+            residual_history,
+        });
+        error
+    }
+
+    /// The case with the design `x` applied, not validated (the slots' bounds were checked
+    /// against the case once, [`design_slots`]).
+    fn case_at_unchecked(&self, x: &[f64]) -> Case {
+        let mut case = self.case.clone();
+        for (slot, v) in self.slots.iter().zip(x) {
+            set_slot(&mut case, *slot, *v);
+        }
+        case
+    }
+}
+
+impl DesignModel {
+    /// The vehicle, planform, flight condition and coupled residual of the baseline case.
+    fn new(case: &Case, base_dir: &Path) -> Result<Self, FlexaeroError> {
+        let vehicle = Vehicle::build(case, base_dir)?;
         let flight = FlightCondition::from_case(&case.flight)?;
-        evaluate_design(self, &case, &vehicle, &flight, need_gradients)
+        let surface = &vehicle.surfaces[0];
+        let structure = &vehicle.structures[0];
+        let st = case.surface[0]
+            .structure
+            .as_ref()
+            .ok_or_else(|| unsupported("surface[0].structure", "missing"))?;
+        let tube_spec = st.tube().ok_or_else(|| {
+            unsupported(
+                "surface[0].structure.kind",
+                "optimisation supports the tube spar only",
+            )
+        })?;
+        let beam = structure.tube().cloned().ok_or_else(|| {
+            unsupported(
+                "surface[0].structure.kind",
+                "optimisation supports the tube spar only",
+            )
+        })?;
+        let gravity = if st.include_weight {
+            flight.gravity()
+        } else {
+            Vec3::zeros()
+        };
+        let tip = tip_node(&beam.nodes);
+        let mut residual = CoupledResidual::new(
+            &surface.mesh,
+            beam,
+            tube_spec.spar_chord_fraction,
+            flight.atmosphere.density,
+            gravity,
+            tip,
+        )?;
+        residual.max_iterations = case.coupling.max_iterations;
+        residual.tolerance = DESIGN_TOLERANCE;
+        residual.speed_of_sound = Some(flight.atmosphere.speed_of_sound);
+        residual.rho_ks = structure.rho_ks;
+        if let Some(model) = vehicle.viscous_drag_model(0)? {
+            residual.viscous = Some((model, flight.atmosphere.dynamic_viscosity));
+        }
+        let thickness_spline = BSpline::new(tube_spec.wall_thickness_m.len(), BSPLINE_DEGREE)
+            .map_err(|e| FlexaeroError::Invalid {
+                key: "surface[0].structure.wall_thickness_m".into(),
+                reason: e.to_string(),
+            })?;
+        Ok(Self {
+            definition: surface.definition.clone(),
+            flight,
+            residual,
+            settings: CouplingSettings {
+                tolerance: DESIGN_TOLERANCE,
+                ..coupling_settings(&case.coupling)
+            },
+            thickness_spline,
+            vehicle,
+            warm: None,
+        })
+    }
+
+    /// Applies the design `x` (already applied to `case`) to the vehicle in place; the
+    /// flight condition at the design.
+    fn apply(
+        &mut self,
+        case: &Case,
+        slots: &[DesignSlot],
+        x: &[f64],
+    ) -> Result<FlightCondition, FlexaeroError> {
+        let deg = PI / 180.0;
+        let mut d = self.definition.clone();
+        let mut flight = self.flight.clone();
+        for (slot, v) in slots.iter().zip(x) {
+            match slot.kind {
+                VariableKind::AlphaDeg => flight = flight.at_alpha(v * deg)?,
+                VariableKind::SpeedMS => flight = flight.at_speed(*v)?,
+                VariableKind::Taper => d.taper = *v,
+                VariableKind::SpanM => d.span = *v,
+                VariableKind::SweepDeg => d.sweep = v * deg,
+                VariableKind::DihedralDeg => d.dihedral = v * deg,
+                VariableKind::TwistDeg => d.twist_control[slot.index] = v * deg,
+                VariableKind::ChordScale => d.chord_control[slot.index] = *v,
+                // In `case` (the structure's wall thicknesses).
+                VariableKind::WallThicknessM => {}
+            }
+        }
+        self.vehicle
+            .update_surface(0, d, &case.surface[0], &case.reference)?;
+        let tube = self.vehicle.structures[0].tube().cloned().ok_or_else(|| {
+            unsupported(
+                "surface[0].structure.kind",
+                "optimisation supports the tube spar only",
+            )
+        })?;
+        self.residual.beam = tube;
+        Ok(flight)
     }
 }
 
@@ -505,82 +751,57 @@ impl Chain<'_> {
     }
 }
 
-fn not_converged(state: &CoupledState) -> FlexaeroError {
-    FlexaeroError::Invalid {
-        key: "coupling".into(),
-        reason: format!(
-            "the coupled solution at this design ended {} after {} passes (last relative \
-             residuals, newest first: {})",
-            state.status.describe(),
-            state.stats.iterations,
-            state
-                .residual_history
-                .iter()
-                .rev()
-                .take(5)
-                .map(|r| format!("{r:.2e}"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
-    }
-}
+/// What stops an evaluation without an error of the model: the reason and residual history
+/// of an adjoint that did not converge.
+type NotConverged = (String, Vec<f64>);
 
-/// Every function of `problem` at the design whose case, vehicle and flight are given.
+/// Every function of `problem` at the design whose case, flight and production analysis are
+/// given (the problem's vehicle is at that design); an adjoint that does not converge is
+/// the inner `Err`.
 fn evaluate_design(
     problem: &AerostructuralProblem,
     case: &Case,
-    vehicle: &Vehicle,
     flight: &FlightCondition,
+    result: &StaticResult,
     need_gradients: bool,
-) -> Result<DesignFunctions, FlexaeroError> {
+) -> Result<Result<DesignFunctions, NotConverged>, FlexaeroError> {
     let n = problem.slots.len();
+    let model = &problem.model;
+    let vehicle = &model.vehicle;
     let surface = &vehicle.surfaces[0];
-    let structure = &vehicle.structures[0];
-    let st = case.surface[0]
-        .structure
-        .as_ref()
-        .ok_or_else(|| unsupported("surface[0].structure", "missing"))?;
-    let tube = st.tube().ok_or_else(|| {
+    let residual = &model.residual;
+    let tube = &residual.beam;
+    let n_elements = tube.elements.len();
+    let summary = &result.summary;
+    let vlm = result.solution.vlm().ok_or_else(|| {
         unsupported(
-            "surface[0].structure.kind",
-            "optimisation supports the tube spar only",
+            "aero.kind",
+            "optimisation uses the vortex-lattice adjoint: set aero.kind = \"vlm\"",
         )
     })?;
-    let mesh = &surface.mesh;
-    let beam = structure.tube().cloned().ok_or_else(|| {
-        unsupported(
-            "surface[0].structure.kind",
-            "optimisation supports the tube spar only",
-        )
-    })?;
-    let tip = tip_node(&beam.nodes);
-    let gravity = if st.include_weight {
-        flight.gravity()
-    } else {
-        Vec3::zeros()
+    let inputs = DesignInputs {
+        base: surface.mesh.vertices.clone(),
+        thickness: tube
+            .elements
+            .iter()
+            .map(|e| e.section.wall_thickness)
+            .collect(),
+        alpha: flight.alpha,
+        speed: flight.speed,
     };
-    let n_elements = beam.elements.len();
-    let mut residual = CoupledResidual::new(
-        mesh,
-        beam,
-        tube.spar_chord_fraction,
-        flight.atmosphere.density,
-        gravity,
-        tip,
-    )?;
-    // Each design is converged to the residual's own 1e-12 (not `coupling.tolerance`), so that
-    // the adjoint gradients are those of the functions reported; the iteration limit is the case's.
-    residual.max_iterations = case.coupling.max_iterations;
-    residual.speed_of_sound = Some(flight.atmosphere.speed_of_sound);
-    residual.rho_ks = structure.rho_ks;
-    if let Some(model) = vehicle.viscous_drag_model(0)? {
-        residual.viscous = Some((model, flight.atmosphere.dynamic_viscosity));
-    }
-    let inputs = residual.inputs(&mesh.vertices, flight.alpha, flight.speed);
-    let state = residual.solve(&inputs)?;
-    if !state.status.is_converged() {
-        return Err(not_converged(&state));
-    }
+    let state = residual.state(&inputs, vlm)?;
+    let mut work = state.stats;
+
+    // The values: the production summary's (full vehicle).
+    let qs = flight.dynamic_pressure * vehicle.reference.area;
+    let values = [
+        (AdjointFunction::Lift, summary.lift),
+        (AdjointFunction::InducedDrag, vlm.aero.drag_induced_trefftz),
+        (AdjointFunction::ViscousDrag, summary.cdv * qs),
+        (AdjointFunction::Mass, summary.structural_mass),
+        (AdjointFunction::TipDeflection, summary.tip_deflection),
+        (AdjointFunction::Failure, summary.failure),
+    ];
 
     // What the objective and the constraints need.
     let mut kinds: Vec<FunctionKind> = problem.rows.iter().map(|r| r.function).collect();
@@ -600,11 +821,6 @@ fn evaluate_design(
             VariableKind::AlphaDeg | VariableKind::SpeedMS | VariableKind::WallThicknessM
         )
     });
-    let n_cp = tube.wall_thickness_m.len();
-    let spline = BSpline::new(n_cp, BSPLINE_DEGREE).map_err(|e| FlexaeroError::Invalid {
-        key: "surface[0].structure.wall_thickness_m".into(),
-        reason: e.to_string(),
-    })?;
     let sections = &surface.sections;
     let chain = Chain {
         slots: &problem.slots,
@@ -619,34 +835,53 @@ fn evaluate_design(
             None
         },
         thickness_basis: (0..n_elements)
-            .map(|e| spline.basis(0.5 * (sections[e].u + sections[e + 1].u)))
+            .map(|e| {
+                model
+                    .thickness_spline
+                    .basis(0.5 * (sections[e].u + sections[e + 1].u))
+            })
             .collect(),
     };
     // One linearisation of the converged state serves every function's adjoint.
     let lin = if need_gradients {
-        Some(residual.linearise(&inputs, &state)?)
+        let lin = residual.linearise(&inputs, &state)?;
+        work += lin.stats;
+        Some(lin)
     } else {
         None
     };
+    // Gradients (one adjoint each, in parallel) only for what the objective and constraints
+    // use.
+    let derivatives: Vec<Option<TotalDerivatives>> = match &lin {
+        Some(lin) => values
+            .par_iter()
+            .map(|(f, _)| {
+                (problem.gradients_of_all || needed.contains(f))
+                    .then(|| residual.total_derivatives_with(*f, &inputs, &state, lin))
+                    .transpose()
+            })
+            .collect::<Result<_, _>>()?,
+        None => vec![None; values.len()],
+    };
     let mut base = Vec::new();
-    for f in [
-        AdjointFunction::Lift,
-        AdjointFunction::InducedDrag,
-        AdjointFunction::ViscousDrag,
-        AdjointFunction::Mass,
-        AdjointFunction::TipDeflection,
-        AdjointFunction::Failure,
-    ] {
-        let f = &f;
-        let value = residual.function(*f, &inputs, &state)?;
-        // Gradients (one adjoint each) only for what the objective and constraints use.
-        let gradient = match &lin {
-            Some(lin) if problem.gradients_of_all || needed.contains(f) => {
-                chain.gradient(&residual.total_derivatives_with(*f, &inputs, &state, lin)?)
+    for ((f, value), d) in values.into_iter().zip(derivatives) {
+        let gradient = match d {
+            Some(d) => {
+                work += d.stats;
+                if !d.status.is_converged() {
+                    return Ok(Err((
+                        format!(
+                            "the coupled adjoint of {f:?} at this design ended {}",
+                            d.status.describe()
+                        ),
+                        Vec::new(),
+                    )));
+                }
+                chain.gradient(&d)
             }
-            _ => vec![0.0; n],
+            None => vec![0.0; n],
         };
-        base.push((*f, Quantity { value, gradient }));
+        base.push((f, Quantity { value, gradient }));
     }
     let get = |f: AdjointFunction| {
         base.iter()
@@ -728,19 +963,22 @@ fn evaluate_design(
                 speed: 0.0,
                 thickness: g_t,
                 base_vertices: g_x0,
+                status: flexaero_couple::CouplingStatus::Converged,
                 stats: Default::default(),
             });
         }
         thickness_minus_radius.push(q);
     }
-    Ok(DesignFunctions {
+    Ok(Ok(DesignFunctions {
         scalars,
         thickness_minus_radius,
         fixed_weight: problem.fixed_weight,
-        coupling_iterations: state.stats.iterations,
+        coupling_iterations: summary.coupling_iterations,
         lift_n: lift.value,
         mass_kg: mass.value,
-    })
+        work,
+        outside_model: None,
+    }))
 }
 
 impl Problem for AerostructuralProblem {

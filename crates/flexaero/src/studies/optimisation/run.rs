@@ -61,6 +61,11 @@ pub struct OptimisationOutcome {
     pub objective: f64,
     /// Largest scaled constraint violation at the optimum.
     pub max_violation: f64,
+    /// Present when a design outside the model (coupled solution or adjoint not converged)
+    /// stopped the driver: that design and why; the "optimum" is then the last design
+    /// recorded before it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub stop_reason: Option<String>,
     /// Baseline versus optimum.
     pub comparison: Vec<ComparisonRow>,
 }
