@@ -22,8 +22,9 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 /// The golden cases and the groups of fixture entries their tests check.
-const CASES: [(&str, &[&str]); 3] = [
+const CASES: [(&str, &[&str]); 4] = [
     ("sailplane", &["baseline"]),
+    ("sailplane-polar", &["polar"]),
     (
         "sailplane-sink-speed",
         &["baseline", "optimum", "consistency"],
@@ -313,6 +314,11 @@ fn sailplane() -> &'static Study {
     RUN.get_or_init(|| Study::run("sailplane"))
 }
 
+fn sailplane_polar() -> &'static Study {
+    static RUN: OnceLock<Study> = OnceLock::new();
+    RUN.get_or_init(|| Study::run("sailplane-polar"))
+}
+
 fn sink_speed() -> &'static Study {
     static RUN: OnceLock<Study> = OnceLock::new();
     RUN.get_or_init(|| Study::run("sailplane-sink-speed"))
@@ -339,6 +345,21 @@ fn sailplane_baseline_headline_numbers_hold() {
     let s = sailplane();
     s.assert_ran();
     s.check_group("baseline");
+}
+
+/// The sailplane polar (cases/sailplane-polar.toml, α −4° … 10°, flexible and rigid) ends
+/// with outcome "done" and keeps every fitted value of both polars — C_Lα, α₀, C_D0, the
+/// Oswald and induced span efficiencies, C_M0, dC_M/dC_L and the aerodynamic centre — within
+/// 1e-7 relative of the golden run.
+///
+/// Tolerances (reasons in the fixture): each point converges to 1e-10; other converged
+/// iterates move the fits by ≤ 1.3e-11 relative, last-bit changes of the beam stiffness by
+/// ≤ 5.4e-9; 1e-7 is about twenty times that, and a 1 % change of any fit fails.
+#[test]
+fn sailplane_polar_fits_hold() {
+    let s = sailplane_polar();
+    s.assert_ran();
+    s.check_group("polar");
 }
 
 /// The sink-speed optimisation (SLSQP, 13 variables, cases/sailplane-sink-speed.toml) exits

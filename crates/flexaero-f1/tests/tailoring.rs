@@ -1,6 +1,7 @@
 //! The F1 rear-wing tailoring study: the car model against its closed forms, the optimiser's
 //! feasibility screen and history, the optimum against the benchmark, the stacking recovery,
-//! and an end-to-end CLI run of a small study.
+//! (the end-to-end CLI run of a small study is in crates/flexaero-cli/tests/tailoring_cli.rs,
+//! where the binary is built with the tests).
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
@@ -12,20 +13,10 @@ use flexaero::{Case, FlexaeroError};
 use flexaero_core::constants::STANDARD_GRAVITY;
 use flexaero_f1::car::{Car, WingPolar};
 use flexaero_f1::problem::analyse;
-use flexaero_f1::results::{SPEED_SWEEP_CSV, SPEED_SWEEP_MD, SUMMARY_MD, TAILORING_JSON};
 use flexaero_f1::settings::{CarCase, TailoringSettings};
 use flexaero_f1::{TailoringResult, TailoringStudy};
 use flexaero_opt::read_history;
 use flexaero_struct::laminate::{LaminationParameters, in_plane_constraints};
-
-/// The files of a tailoring results folder (besides `report.html` and `study.json`).
-const TAILORING_FILES: [&str; 5] = [
-    SPEED_SWEEP_CSV,
-    SPEED_SWEEP_MD,
-    SUMMARY_MD,
-    TAILORING_JSON,
-    flexaero_opt::HISTORY_FILE_NAME,
-];
 
 /// The tailoring settings of a case.
 fn settings(case: &Case) -> TailoringSettings {
@@ -412,83 +403,6 @@ fn the_recovered_stacking_has_the_reported_lamination_parameters_and_misfit() {
         top.failure_index,
         1.0 + omni.max_failure
     );
-}
-
-#[test]
-fn the_cli_runs_a_small_tailoring_case_and_writes_every_file() {
-    let dir = std::env::temp_dir().join(format!("flexaero-tailoring-cli-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    let mut case = small_case();
-    edit(&mut case, |t| t.max_evaluations = 8);
-    let case_path = dir.join("f1-small.toml");
-    std::fs::write(&case_path, case.to_toml().unwrap()).unwrap();
-    // The binary lives in flexaero-cli; build it in this target directory (a no-op when it is
-    // up to date).
-    let cargo = std::env::var("CARGO").unwrap_or_else(|_| "cargo".into());
-    let status = std::process::Command::new(cargo)
-        .args([
-            "build",
-            "--release",
-            "-p",
-            "flexaero-cli",
-            "--bin",
-            "flexaero",
-        ])
-        .current_dir(repo_root())
-        .status()
-        .unwrap();
-    assert!(status.success());
-    let target = std::env::var("CARGO_TARGET_DIR")
-        .map(PathBuf::from)
-        .unwrap_or_else(|_| repo_root().join("target"));
-    let exe = target.join("release").join("flexaero");
-    let out = std::process::Command::new(&exe)
-        .args(["run", case_path.to_str().unwrap(), "--quiet", "--out"])
-        .arg(&dir)
-        .output()
-        .unwrap();
-    assert_eq!(
-        out.status.code(),
-        Some(0),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let results = dir.join("results").join("f1-small");
-    for f in TAILORING_FILES {
-        let p = results.join(f);
-        assert!(
-            p.is_file() && std::fs::metadata(&p).unwrap().len() > 0,
-            "{f} missing"
-        );
-    }
-    // Four wings (benchmark, optimum, realised, selected) × the sweep speeds (4 + the design
-    // speed 92) + the header.
-    let csv = std::fs::read_to_string(results.join("speed_sweep.csv")).unwrap();
-    assert_eq!(csv.lines().count(), 1 + 4 * 5);
-    let json: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(results.join("tailoring.json")).unwrap())
-            .unwrap();
-    let evaluations = json["evaluations"].as_u64().unwrap() as usize;
-    assert!((6..=8).contains(&evaluations));
-    // `flexaero history` reads the recorded optimisation: one CSV row per evaluation.
-    let hist = std::process::Command::new(&exe)
-        .args(["history", "--csv"])
-        .arg(&results)
-        .output()
-        .unwrap();
-    assert_eq!(hist.status.code(), Some(0));
-    assert_eq!(
-        String::from_utf8_lossy(&hist.stdout).lines().count(),
-        1 + evaluations
-    );
-    // No temporary folder or history file is left next to the results.
-    let leftovers: Vec<_> = std::fs::read_dir(dir.join("results"))
-        .unwrap()
-        .filter_map(|e| e.ok())
-        .filter(|e| e.file_name().to_string_lossy().starts_with('.'))
-        .collect();
-    assert!(leftovers.is_empty());
 }
 
 /// The tailoring problem offers no derivatives (no composite-box adjoint): a gradient request is

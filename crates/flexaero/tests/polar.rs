@@ -226,8 +226,7 @@ fn lift_slope_and_span_efficiency_agree_with_the_lifting_line() {
 
 /// Points given by their lift coefficient land on it (1e-10, the default tolerance), and each
 /// is the analysis at the angle of attack found (the α-polar at those angles gives the same
-/// C_L to 1e-12); the rigid vehicle needs a larger α for the same lift when the flexible one
-/// bends up... both sets reach the targets.
+/// C_L to 1e-12). Both configurations reach every target, each at its own angle of attack.
 #[test]
 fn lift_coefficient_points_land_on_their_targets() {
     let targets = [0.4, 0.8, 1.1];
