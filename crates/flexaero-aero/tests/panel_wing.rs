@@ -66,8 +66,8 @@ fn thickness_factor(t_over_c: f64, a_vlm: f64) -> f64 {
 
 /// AR 10 rectangular NACA 0006 and 0012 wings at 5°, 41 chordwise × 21 spanwise nodes (half
 /// model, 1620 panels): the panel CL is above the vortex-lattice CL on the camber mesh of the
-/// same definition by the thickness effect (measured +3.5 % and +6.5 %; predicted +3.6 % and
-/// +7.1 % by [`thickness_factor`]), and within 2 % of CL_VLM × that factor (2 %: the Joukowski
+/// same definition by the thickness effect (measured +3.5 % and +6.9 %; predicted +3.6 % and
+/// +7.0 % by [`thickness_factor`]), and within 2 % of CL_VLM × that factor (2 %: the Joukowski
 /// factor is for a different section family and lifting line is approximate). The Trefftz
 /// induced drag is within 6 % of the VLM's (CDi ∝ CL², so the thicker wing's higher CL gives
 /// a higher CDi; both use a wake along V∞).
@@ -118,9 +118,9 @@ fn half_and_full_thick_wing_agree_to_round_off() {
 ///
 /// | chordwise nodes | panels | CL      | CDi (Trefftz) |
 /// |-----------------|--------|---------|---------------|
-/// | 21              | 820    | 0.45463 | 0.006492      |
+/// | 21              | 820    | 0.45464 | 0.006492      |
 /// | 31              | 1230   | 0.45493 | 0.006621      |
-/// | 41              | 1640   | 0.45585 | 0.006686      |
+/// | 41              | 1640   | 0.45585 | 0.006687      |
 ///
 /// The finest two differ by < 1 % in CL (measured 0.2 %) and < 2 % in CDi (measured 1.0 %).
 #[test]

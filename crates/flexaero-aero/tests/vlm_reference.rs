@@ -9,7 +9,7 @@ use std::f64::consts::PI;
 /// Elliptic planform, AR 8, planar, untwisted, cosine spacing, 80 spanwise × 4 chordwise on
 /// the half span: Trefftz CDi = CL²/(π AR) (Prandtl's minimum induced drag; Katz & Plotkin,
 /// *Low-Speed Aerodynamics*, 2nd ed., 2001, eq. 8.57 with e = 1) within 1 %. The remaining
-/// error is the first-order discretisation error of the pointed tip (0.67 % here, 1.5 % with
+/// error is the first-order discretisation error of the pointed tip (0.70 % here, 1.5 % with
 /// 40 strips, halving with each doubling).
 #[test]
 fn elliptic_wing_induced_drag_matches_lifting_line() {

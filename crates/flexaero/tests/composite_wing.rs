@@ -555,7 +555,7 @@ fn pillar_support_holds_the_wing_at_the_node_nearest_pillar_y() {
     );
     // A shorter cantilever outboard of the pillar: the tip bends less than from a root clamp,
     // by about the fourth power of the cantilever lengths ((0.5 − y_p)/0.5)⁴ for a near-uniform
-    // load (between 0.25 and 0.75 allowing for the load shape and the centre span).
+    // load (the ratio to that scaling asserted between 0.6 and 1.4, allowing for the load shape and the centre span).
     let ratio = pillared.summary.tip_deflection / clamped.summary.tip_deflection;
     let y_p = beam.nodes[pillar].y;
     let uniform = ((0.5 - y_p) / 0.5_f64).powi(4);
