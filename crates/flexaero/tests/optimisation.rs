@@ -475,3 +475,34 @@ fn gradient_work_does_not_grow_with_the_number_of_design_variables() {
     assert_eq!(five.aero_solves, passes + n_dof + 2 * n_functions);
     assert_eq!(five.structural_solves, passes + n_dof + n_functions);
 }
+
+/// A trial design the model cannot represent — here a wall thicker than the tube's outer
+/// radius once the taper has shrunk the tip chord, with each variable within its own bounds —
+/// stops the driver with the reason recorded (`stopped`, which the study reports as a
+/// not-converged outcome with the design), instead of ending the run as a bad-input error.
+#[test]
+fn a_design_outside_the_model_stops_the_driver_with_its_reason() {
+    let case = Case::from_toml(CASE, "opt-fd.toml").unwrap();
+    let mut p = problem_of(&case).unwrap();
+    let mut x = p.baseline();
+    for (k, slot) in p.slots().iter().enumerate() {
+        match slot.kind {
+            flexaero::studies::optimisation::VariableKind::Taper => x[k] = 0.3,
+            flexaero::studies::optimisation::VariableKind::WallThicknessM => x[k] = 0.02,
+            _ => {}
+        }
+    }
+    let e = p.functions(&x, true).unwrap_err().to_string();
+    let stop = p.stopped.as_ref().expect("the design stops the driver");
+    assert_eq!(stop.x, x);
+    assert!(
+        stop.reason.starts_with("the design is outside the model:")
+            && stop.reason.contains("wall_thickness"),
+        "{}",
+        stop.reason
+    );
+    assert!(e.contains(&stop.reason), "{e}");
+    // The next design inside the model evaluates normally.
+    let base = p.baseline();
+    assert!(p.functions(&base, false).is_ok());
+}

@@ -410,7 +410,20 @@ impl AerostructuralProblem {
         need_gradients: bool,
     ) -> Result<DesignFunctions, FlexaeroError> {
         let case = self.case_at_unchecked(x);
-        let flight = self.model.apply(&case, &self.slots, x)?;
+        // A trial design that the model cannot represent (e.g. a wall thicker than the tube's
+        // radius once the taper has shrunk the chord) stops the driver as an outcome, like a
+        // design whose coupled solution does not converge: the bounds are checked family by
+        // family, not in every combination.
+        let flight = match self.model.apply(&case, &self.slots, x) {
+            Ok(flight) => flight,
+            Err(e) => {
+                return Err(self.stop(
+                    x,
+                    format!("the design is outside the model: {e}"),
+                    Vec::new(),
+                ));
+            }
+        };
         let initial = self.model.warm.as_deref().filter(|_| self.warm_start);
         let result = StaticAnalysis::new(&self.model.vehicle, self.model.settings)?.solve_from(
             &self.model.vehicle,
@@ -452,10 +465,11 @@ impl AerostructuralProblem {
 
     /// Records why the design `x` stops the driver and returns the error that stops it.
     fn stop(&mut self, x: &[f64], reason: String, residual_history: Vec<f64>) -> FlexaeroError {
-        let error = FlexaeroError::Invalid {
-            key: "coupling".into(),
-            reason: format!(
-                "{reason} (last relative residuals, newest first: {})",
+        let history = if residual_history.is_empty() {
+            String::new()
+        } else {
+            format!(
+                " (last relative residuals, newest first: {})",
                 residual_history
                     .iter()
                     .rev()
@@ -463,7 +477,11 @@ impl AerostructuralProblem {
                     .map(|r| format!("{r:.2e}"))
                     .collect::<Vec<_>>()
                     .join(", ")
-            ),
+            )
+        };
+        let error = FlexaeroError::Invalid {
+            key: "optimisation design".into(),
+            reason: format!("{reason}{history}"),
         };
         self.stopped = Some(DesignStop {
             x: x.to_vec(),
