@@ -22,9 +22,10 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 /// The golden cases and the groups of fixture entries their tests check.
-const CASES: [(&str, &[&str]); 4] = [
+const CASES: [(&str, &[&str]); 5] = [
     ("sailplane", &["baseline"]),
     ("sailplane-polar", &["polar"]),
+    ("sailplane-modes", &["modes"]),
     (
         "sailplane-sink-speed",
         &["baseline", "optimum", "consistency"],
@@ -319,6 +320,11 @@ fn sailplane_polar() -> &'static Study {
     RUN.get_or_init(|| Study::run("sailplane-polar"))
 }
 
+fn sailplane_modes() -> &'static Study {
+    static RUN: OnceLock<Study> = OnceLock::new();
+    RUN.get_or_init(|| Study::run("sailplane-modes"))
+}
+
 fn sink_speed() -> &'static Study {
     static RUN: OnceLock<Study> = OnceLock::new();
     RUN.get_or_init(|| Study::run("sailplane-sink-speed"))
@@ -360,6 +366,20 @@ fn sailplane_polar_fits_hold() {
     let s = sailplane_polar();
     s.assert_ran();
     s.check_group("polar");
+}
+
+/// The natural modes of the sailplane's spar (cases/sailplane-modes.toml, clamped, consistent
+/// mass) end "done" with their structural mass and inertia within 1e-10 relative and the
+/// frequencies of the bending pairs, the first torsion mode and the twelfth mode within 1e-6.
+///
+/// Tolerances (reasons in the fixture): the mass properties are exact projections of M; the
+/// frequencies move by ≤ 1.7e-8 relative under last-bit changes of the stiffness (round-off
+/// of the eigen-solution on a mesh with λ_max/λ₁ ≈ 1e10); 1e-6 is about sixty times that.
+#[test]
+fn sailplane_modes_keep_their_frequencies() {
+    let s = sailplane_modes();
+    s.assert_ran();
+    s.check_group("modes");
 }
 
 /// The sink-speed optimisation (SLSQP, 13 variables, cases/sailplane-sink-speed.toml) exits
@@ -427,9 +447,10 @@ fn f1_benchmark_wings_keep_their_induced_drag_and_downforce() {
     s.check_group("benchmark");
 }
 
-/// The F1 study's continuous optima (Kriging/EI, 60 evaluations per ply count) reduce CDi at
-/// 90 m/s by the golden amounts within ±1.5 points per ply count and within ±0.6 points on the
-/// mean over 2, 3 and 4 plies, each inside the ±1 % downforce band with a converged sweep.
+/// The F1 study's continuous optima (Kriging/EI, at most 60 evaluations per ply count: the
+/// budget, or fewer when the expected improvement becomes negligible) reduce CDi at 90 m/s by
+/// the golden amounts within ±1.5 points per ply count and within ±0.6 points on the mean
+/// over 2, 3 and 4 plies, each inside the ±1 % downforce band with a converged sweep.
 ///
 /// Tolerances (reasons in the fixture): the surrogate's optimum is a point in a flat valley
 /// that moves with round-off. Last-bit changes of the inputs (coupling tolerance 1e-9 or

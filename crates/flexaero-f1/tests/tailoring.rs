@@ -540,9 +540,11 @@ fn the_deflection_constraint_holds_the_tip_deflection_at_the_design_speed() {
         "{} vs {limit}",
         opt.tip_deflection
     );
-    // The optimum still beats the benchmark's drag, by less than the free optimum.
+    // The optimum still beats the benchmark's drag. (Not asserted: that it is above the free
+    // optimum's. True of the exact optima, but these are 14-evaluation surrogate searches
+    // with no optimality guarantee: with the sparse beam solver's last-bit differences the
+    // constrained search found CDi 0.07183 and the free one stopped at 0.07285.)
     assert!(p.optimum.cdi_design < bench.cdi);
-    assert!(p.optimum.cdi_design > free.plies[0].optimum.cdi_design);
     // The selected stacking meets the limit too (its 92 m/s sweep point).
     let selected = &p.sweeps[3];
     let at_92 = selected

@@ -49,7 +49,7 @@ pub enum StructError {
     Disconnected {
         /// The first unconnected node found.
         node: usize,
-        /// The supported (clamped or reference) node.
+        /// The supported node (node 0 of a free structure).
         support_node: usize,
     },
     /// A model with nothing in it.
@@ -76,6 +76,43 @@ pub enum StructError {
     SingularStiffness {
         /// The global degree of freedom.
         dof: usize,
+    },
+    /// A model given to [`crate::LinearBeamSolver::refactor`] whose topology (node count,
+    /// element node pairs or support) is not the one the solver was built for: its sparsity
+    /// pattern and symbolic factorisation do not apply, and a new solver must be built.
+    #[error(
+        "{what}{} differs from the solver's: {found} instead of {expected} (refactor keeps the topology; build a new solver)",
+        at_element(*.element)
+    )]
+    TopologyChanged {
+        /// What differs ("number of nodes", "number of elements", "element nodes", "support").
+        what: &'static str,
+        /// The solver's value, as text.
+        expected: String,
+        /// The model's value, as text.
+        found: String,
+        /// The element, for "element nodes".
+        element: Option<usize>,
+    },
+    /// A static solution of a free structure was asked for: K is singular (six rigid-body
+    /// modes) and unbalanced loads have no equilibrium without inertia relief.
+    #[error(
+        "the structure is free (no support): a static solution needs a support (clamped, pillar) or inertia relief"
+    )]
+    FreeStructure,
+    /// The reduced mass matrix is not positive definite: a free degree of freedom carries no
+    /// inertia (a node without elements or mass, or a rotation of a point mass without rotary
+    /// inertia). `dof` as for [`StructError::SingularStiffness`].
+    #[error("the mass matrix is singular at degree of freedom {dof} (node {}, component {}): give that degree of freedom mass or inertia, or fix it", .dof / 6, .dof % 6)]
+    SingularMass {
+        /// The global degree of freedom.
+        dof: usize,
+    },
+    /// The symmetric eigensolver did not converge.
+    #[error("the eigendecomposition of the {size} x {size} reduced problem did not converge")]
+    EigenNotConverged {
+        /// The size of the reduced problem.
+        size: usize,
     },
 }
 

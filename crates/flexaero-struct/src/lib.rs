@@ -8,6 +8,11 @@
 //! - [`BeamModel`] → [`LinearBeamSolver`] (K assembled and Cholesky-factored once);
 //!   [`NodalLoads`] → [`LinearBeamSolver::solve`] → [`NodalDisplacements`];
 //! - [`NodalDisplacements`] → [`element_stresses`] → [`failure_values`] → [`ks_failure`];
+//! - mass: [`BeamModel`] + [`MassModel`] (point masses with offsets and inertia tensors,
+//!   non-structural mass per length) → the consistent mass matrix M
+//!   ([`beam::assemble_mass_dense`]) → [`MassProperties`] (mass, centre of gravity, inertia
+//!   tensor from Φᵀ M Φ), body-force loads M Φ a ([`beam::body_force_loads`]) and, with K,
+//!   the natural modes K φ = ω² M φ ([`NaturalModes`]);
 //! - composites: [`laminate`] (plies, CLT, lamination parameters, feasibility, stacking
 //!   recovery) → [`box_beam::BoxBeamSection`] (CAS/CUS thin-walled box) →
 //!   [`CoupledSectionStiffness`] → [`SectionBeamElement`] in a `BeamModel<SectionBeamElement>`
@@ -32,7 +37,8 @@ mod test_rng;
 
 pub use beam::{
     BeamElement, BeamElementKind, BeamModel, CoupledSectionStiffness, ElementSection,
-    ElementStress, LinearBeamSolver, SectionBeamElement, Support, element_stiffness_local,
+    ElementStress, LinearBeamSolver, MassModel, MassProperties, ModeKind, NaturalMode,
+    NaturalModes, PointMass, SectionBeamElement, Support, element_stiffness_local,
     element_stresses, failure_values, ks_failure, thickness_radius_margins,
 };
 pub use error::StructError;

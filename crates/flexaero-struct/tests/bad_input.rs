@@ -82,7 +82,7 @@ fn node_index_out_of_range_is_rejected() {
         }
     );
     let mut m = model();
-    m.support = Support::FreeFree { reference_node: 9 };
+    m.support = Support::Clamped { node: 9 };
     assert_eq!(
         err(&m),
         StructError::NodeOutOfRange {

@@ -208,6 +208,7 @@ fn indefinite_or_non_finite_coupled_sections_are_rejected() {
     bad.elements[2].section = ElementSection::Coupled {
         stiffness: CoupledSectionStiffness::diagonal(1.0, f64::NAN, 1.0, 1.0),
         mass_per_length: 1.0,
+        mass_moment_per_length: 0.0,
     };
     assert!(matches!(
         LinearBeamSolver::new(&bad),

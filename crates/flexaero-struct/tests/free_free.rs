@@ -1,5 +1,6 @@
-//! Free-free support: a self-equilibrated load set deforms the structure the same way whatever
-//! statically determinate support removes the rigid modes; solutions differ only by a rigid
+//! A free structure held at one node (a statically determinate support, `Support::Clamped` at
+//! a reference node) under a self-equilibrated load set deforms the same way whatever node
+//! holds it; solutions differ only by a rigid
 //! motion (small rotations: u(x) = c + ω × x, θ = ω). Linear algebra identity, so the
 //! tolerance is rounding: 1e-9 relative to the largest displacement.
 
@@ -78,9 +79,7 @@ fn relative_to(u: &NodalDisplacements, nodes: &[Vec3], r: usize) -> NodalDisplac
 #[test]
 fn free_free_deformation_equals_clamped_deformation_up_to_a_rigid_motion() {
     let reference = 4;
-    let free = airframe(Support::FreeFree {
-        reference_node: reference,
-    });
+    let free = airframe(Support::Clamped { node: reference });
     let loads = self_equilibrated_loads(&free);
     let (f, m) = loads.resultant(&free.nodes, &Vec3::zeros());
     assert!(f.norm() < 1e-9 && m.norm() < 1e-9);

@@ -106,7 +106,7 @@ proptest! {
         // applied loads, have zero resultant force and moment. K u − F is a Cholesky residual:
         // bounded by ~n ε ‖K‖ ‖u‖, i.e. 1e-9 of the load scale here.
         let r = solver.reactions(&fi, &ui);
-        let clamp = model.support.node();
+        let clamp = model.support.node().expect("a clamped frame");
         let f_scale: f64 = fi.force.iter().map(|v| v.norm()).sum::<f64>()
             + fi.moment.iter().map(|v| v.norm()).sum::<f64>();
         let l_scale = 6.0 * 3f64.sqrt();

@@ -7,16 +7,23 @@
 pub mod assembly;
 pub mod coupled;
 pub mod element;
+pub mod mass;
+pub mod modes;
 pub mod partials;
 pub mod solve;
 pub mod stress;
 
-pub use assembly::{assemble_stiffness_dense, assemble_stiffness_into};
+pub use assembly::{assemble_stiffness_dense, assemble_stiffness_into, assemble_stiffness_sparse};
 pub use coupled::{CoupledSectionStiffness, coupled_element_stiffness_local};
 pub use element::{
     Matrix12, element_rotation, element_stiffness_global, element_stiffness_local,
     element_stiffness_local_for, element_transformation,
 };
+pub use mass::{
+    MassModel, MassProperties, PointMass, assemble_mass_dense, assemble_mass_into,
+    body_force_loads, element_mass_local, rigid_body_modes,
+};
+pub use modes::{ModeKind, NaturalMode, NaturalModes};
 pub use solve::LinearBeamSolver;
 pub use stress::{
     ElementStress, element_end_forces, element_stresses, failure_values, ks_failure,
@@ -65,6 +72,9 @@ pub trait BeamElementKind: Clone + std::fmt::Debug {
     fn coupled_stiffness(&self) -> CoupledSectionStiffness;
     /// Mass per unit length \[kg/m\].
     fn mass_per_length(&self) -> f64;
+    /// Polar mass moment of inertia per unit length about the element axis, ρ I_p \[kg m\]
+    /// (the torsional inertia of the consistent mass matrix, [`mass::element_mass_local`]).
+    fn mass_moment_per_length(&self) -> f64;
     /// The local 12×12 stiffness of the element of length `l` \[m\]; `None` if it cannot be
     /// formed (singular section, l ≤ 0). The default is the exact coupled element
     /// [`coupled_element_stiffness_local`].
@@ -88,6 +98,10 @@ impl BeamElementKind for BeamElement {
     /// ρ A \[kg/m\].
     fn mass_per_length(&self) -> f64 {
         self.material.density * self.section.area()
+    }
+    /// ρ J, J = 2 I the tube's polar moment \[kg m\].
+    fn mass_moment_per_length(&self) -> f64 {
+        self.material.density * self.section.polar_moment()
     }
     /// Przemieniecki's eq. 5.116 ([`element_stiffness_local_for`]).
     fn local_stiffness(&self, l: f64) -> Option<Matrix12> {
@@ -116,6 +130,9 @@ pub enum ElementSection {
         stiffness: CoupledSectionStiffness,
         /// Mass per unit length \[kg/m\], ≥ 0.
         mass_per_length: f64,
+        /// Polar mass moment of inertia per unit length about the element axis \[kg m\], ≥ 0
+        /// (e.g. [`crate::box_beam::BoxBeamSection::mass_moment_per_length`]).
+        mass_moment_per_length: f64,
     },
 }
 
@@ -167,6 +184,15 @@ impl BeamElementKind for SectionBeamElement {
             } => *mass_per_length,
         }
     }
+    fn mass_moment_per_length(&self) -> f64 {
+        match &self.section {
+            ElementSection::Tube { section, material } => material.density * section.polar_moment(),
+            ElementSection::Coupled {
+                mass_moment_per_length,
+                ..
+            } => *mass_moment_per_length,
+        }
+    }
     fn local_stiffness(&self, l: f64) -> Option<Matrix12> {
         match &self.section {
             ElementSection::Tube { section, material } => Some(element_stiffness_local_for(
@@ -187,15 +213,21 @@ impl BeamElementKind for SectionBeamElement {
             ElementSection::Coupled {
                 stiffness,
                 mass_per_length,
+                mass_moment_per_length,
             } => {
                 stiffness.validate_for(Some(element))?;
-                if !(mass_per_length.is_finite() && *mass_per_length >= 0.0) {
-                    return Err(StructError::OutOfRange {
-                        name: "mass_per_length [kg/m]",
-                        value: *mass_per_length,
-                        range: "finite and >= 0",
-                        element: Some(element),
-                    });
+                for (name, value) in [
+                    ("mass_per_length [kg/m]", *mass_per_length),
+                    ("mass_moment_per_length [kg m]", *mass_moment_per_length),
+                ] {
+                    if !(value.is_finite() && value >= 0.0) {
+                        return Err(StructError::OutOfRange {
+                            name,
+                            value,
+                            range: "finite and >= 0",
+                            element: Some(element),
+                        });
+                    }
                 }
                 Ok(())
             }
@@ -212,16 +244,12 @@ pub enum Support {
         /// The clamped node.
         node: usize,
     },
-    /// A free-flying structure: the six degrees of freedom of `reference_node` are fixed,
-    /// which removes the six rigid modes without adding redundant restraint (a statically
-    /// determinate support). With self-equilibrated loads (e.g. aerodynamic + inertia-relief
-    /// loads) the reaction is zero and the solution is the elastic deformation relative to the
-    /// reference node; otherwise the reaction equals the load imbalance
-    /// (see [`LinearBeamSolver::reactions`]).
-    FreeFree {
-        /// The node whose six degrees of freedom are fixed.
-        reference_node: usize,
-    },
+    /// Nothing fixed: a free-flying structure (natural modes with six rigid-body modes; the
+    /// static solution needs inertia relief, which balances the loads by the rigid-body
+    /// accelerations they cause — [`LinearBeamSolver`] refuses a free structure with
+    /// [`StructError::FreeStructure`]). A structure held at one node to remove its rigid modes
+    /// under self-equilibrated loads is [`Support::Clamped`] at that node.
+    Free,
     /// The half-span model of a wing symmetric about the x–z plane, held at a pillar away from
     /// the plane of symmetry: all six degrees of freedom of `pillar` fixed, and the symmetry
     /// conditions of the plane y = 0 at `root` (the node on it): u_y = θ_x = θ_z = 0, while
@@ -239,20 +267,20 @@ pub enum Support {
 }
 
 impl Support {
-    /// The node whose six degrees of freedom the support fixes.
-    pub fn node(&self) -> usize {
+    /// The node whose six degrees of freedom the support fixes (`None` for a free structure).
+    pub fn node(&self) -> Option<usize> {
         match *self {
-            Support::Clamped { node } => node,
-            Support::FreeFree { reference_node } => reference_node,
-            Support::SymmetricPillar { pillar, .. } => pillar,
+            Support::Clamped { node } => Some(node),
+            Support::SymmetricPillar { pillar, .. } => Some(pillar),
+            Support::Free => None,
         }
     }
 
-    /// Every node the support restrains (the [`Support::node`] first).
+    /// Every node the support restrains (the [`Support::node`] first; none when free).
     pub fn restrained_nodes(&self) -> Vec<usize> {
         match *self {
             Support::SymmetricPillar { root, pillar } if root != pillar => vec![pillar, root],
-            _ => vec![self.node()],
+            _ => self.node().into_iter().collect(),
         }
     }
 
@@ -261,10 +289,11 @@ impl Support {
     pub fn is_fixed(&self, dof: usize) -> bool {
         let (node, component) = (dof / 6, dof % 6);
         match *self {
-            Support::Clamped { node: n } | Support::FreeFree { reference_node: n } => node == n,
+            Support::Clamped { node: n } => node == n,
             Support::SymmetricPillar { root, pillar } => {
                 node == pillar || (node == root && matches!(component, 1 | 3 | 5))
             }
+            Support::Free => false,
         }
     }
 }
@@ -297,7 +326,8 @@ impl<E: BeamElementKind> BeamModel<E> {
     /// Checks the model: finite node coordinates; element node indices in range and distinct;
     /// element length > 0 and orientation not parallel to the axis; valid section and material
     /// per element; support node in range; every node connected through elements to the
-    /// support node (otherwise K would be singular).
+    /// support node (to node 0 when free; otherwise K would be singular, or a free structure
+    /// would have more than six rigid-body modes).
     pub fn validate(&self) -> Result<(), StructError> {
         let n = self.nodes.len();
         if n == 0 {
@@ -374,7 +404,8 @@ impl<E: BeamElementKind> BeamModel<E> {
                 });
             }
         }
-        let support_node = self.support.node();
+        // A free structure must be connected too (else it has more than six rigid modes).
+        let support_node = self.support.node().unwrap_or(0);
         if let Some(node) = self.first_unconnected_node(support_node) {
             return Err(StructError::Disconnected { node, support_node });
         }

@@ -1,94 +1,255 @@
-//! The linear static solver K u = f with one Cholesky factorisation reused for every load case.
+//! The linear static solver K u = f: sparse assembly, a sparse Cholesky factorisation of the
+//! supported stiffness reused for every load case, and a numeric refactorisation that reuses
+//! the symbolic analysis when only the values change (STYLE.md §3: analyse the sparsity once,
+//! refactor numerically).
+//!
+//! - **Assembly.** K is assembled in compressed sparse columns on its structural pattern, a
+//!   6 × 6 block per node and per node pair an element joins
+//!   ([`super::assembly::stiffness_pattern`], [`super::assembly::assemble_stiffness_values_into`]):
+//!   the same entries, to the bit, as [`super::assemble_stiffness_dense`].
+//! - **Ordering.** The free DOFs ([`crate::Support::is_fixed`]) are numbered in elimination
+//!   order: an approximate-minimum-degree ordering (AMD; Amestoy, Davis & Duff 1996, faer's
+//!   implementation) of the node graph, one vertex per node, each node's free DOFs then
+//!   together. The six DOFs of a node are indistinguishable to AMD anyway, so ordering the
+//!   graph of nodes gives the same quality at 1/36 of the entries. For a chain of elements the
+//!   factor is banded (≈ 9.5 entries per column); loops and branches add little fill.
+//! - **Factorisation.** The reduced stiffness is stored already permuted, P K_ff Pᵀ, on the
+//!   triangle faer's kernel reads, and factored P K_ff Pᵀ = L Lᵀ by
+//!   `faer::sparse::linalg::cholesky` (identity ordering, `Par::Seq`; simplicial or
+//!   supernodal as faer's flop heuristic picks: simplicial for beam chains and frames), so
+//!   neither the factorisation nor a solve permutes or copies K_ff. A numerically singular K
+//!   (a mechanism, a section whose stiffness underflows) is reported as
+//!   [`StructError::SingularStiffness`] naming the global DOF of the first pivot L_ii² that is
+//!   not positive or below 1e-14 (K_ff)_ii, in elimination order.
+//! - **Reuse.** [`LinearBeamSolver::new`] builds the patterns of K and K_ff, the index map
+//!   between them, the ordering and the symbolic factorisation (shared by clones through an
+//!   `Arc`); [`LinearBeamSolver::refactor`] keeps all of them for a model of the same
+//!   topology and only recomputes the element matrices, the values of K and K_ff and the
+//!   numeric factor, into kept value buffers (faer's factorisation scratch and the pivot
+//!   check's diagonal are the only allocations left).
+//!
+//! Cost, n elements in a chain: assembly O(n) (about a third of a refactorisation); symbolic
+//! analysis O(nnz(L)); numeric factorisation O(Σ_j c_j²) ≈ 6 n × 10² flops (c_j the entries of
+//! column j of L); each solve 4 nnz(L) flops. Measured (docs/benchmarks.md, "Sparse beam
+//! stiffness"): 200 elements build in ≈ 0.45 ms (dense Cholesky: 19 ms), 2 000 elements
+//! build in ≈ 10 ms, refactor in ≈ 2.7–3.4 ms and solve in ≈ 0.24 ms.
 
-use super::assembly::assemble_stiffness_dense;
-use super::{BeamElementKind, BeamModel};
+use super::assembly::{assemble_stiffness_values_into, stiffness_pattern};
+use super::{BeamElementKind, BeamModel, Support};
 use crate::{NodalDisplacements, NodalLoads, StructError};
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::linalg::cholesky::llt;
-use faer::{Conj, Mat, MatRef, Par};
+use faer::linalg::cholesky::llt::factor::LltError;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
+use faer::sparse::linalg::cholesky::{
+    CholeskySymbolicParams, LltRef, SymbolicCholesky, SymbolicCholeskyRaw, SymmetricOrdering,
+    factorize_symbolic_cholesky,
+};
+use faer::sparse::linalg::{SupernodalThreshold, amd};
+use faer::sparse::{SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::{Conj, Mat, Par, Side};
+use std::sync::Arc;
 
-/// Linear static solver for a [`BeamModel`]: assembles K once, removes the supported
-/// degrees of freedom ([`crate::Support::is_fixed`]), factors the reduced (symmetric positive definite) K_ff = L Lᵀ once
-/// (dense Cholesky, faer) and reuses the factorisation for every load case,
-/// u_f = K_ff⁻¹ f_f, u_s = 0. Rebuild it when the sections or the geometry change.
+/// Linear static solver for a [`BeamModel`]: assembles the sparse K, removes the supported
+/// degrees of freedom ([`crate::Support::is_fixed`]), factors the reduced (symmetric positive
+/// definite) K_ff = P L Lᵀ Pᵀ once (sparse Cholesky with a fill-reducing ordering, faer) and
+/// reuses the factorisation for every load case, u_f = K_ff⁻¹ f_f, u_s = 0. When the sections
+/// or the node positions change but not the topology, [`LinearBeamSolver::refactor`] reuses
+/// the sparsity pattern and the symbolic factorisation.
 ///
-/// Cost: assembly O(n_elements), factorisation (6n)³/3 flops, each solve 2 (6n)² flops.
+/// Cost (see the module docs): assembly and factorisation O(n_elements) for a chain of
+/// elements, each solve O(n_elements).
 #[derive(Debug, Clone)]
 pub struct LinearBeamSolver {
     n_nodes: usize,
-    support_node: usize,
-    /// Global DOF of each reduced (free) DOF.
+    support: Support,
+    /// The node pair of every element: the topology [`LinearBeamSolver::refactor`] requires.
+    element_nodes: Vec<[usize; 2]>,
+    /// The global DOF of each reduced (free) DOF, in elimination order.
     free: Vec<usize>,
-    /// The assembled global stiffness (6n × 6n, no support applied).
-    k: Mat<f64>,
-    /// Lower Cholesky factor of the reduced stiffness.
-    l: Mat<f64>,
+    /// The pattern of the assembled global stiffness (6n × 6n, both triangles, no support
+    /// applied) and its values.
+    k_pattern: SymbolicSparseColMat<usize>,
+    k_values: Vec<f64>,
+    /// The pattern of the reduced stiffness P K_ff Pᵀ (elimination order, the triangle the
+    /// factorisation reads) and its values.
+    k_ff_pattern: SymbolicSparseColMat<usize>,
+    k_ff_values: Vec<f64>,
+    /// For each stored entry of K_ff, the index of the same entry in `k_values`.
+    k_ff_source: Vec<usize>,
+    /// The ordering and the pattern of the factor, shared by clones and kept by `refactor`.
+    symbolic: Arc<SymbolicCholesky<usize>>,
+    /// The numeric values of L on `symbolic`.
+    l_values: Vec<f64>,
+    /// Value buffers of the sizes of `k_values`, `k_ff_values` and `l_values`: `refactor`
+    /// fills them and swaps them in on success, so that it allocates no value arrays and an
+    /// error leaves the solver as it was.
+    spare: [Vec<f64>; 3],
     /// Node positions, for reactions.
     nodes: Vec<flexaero_core::Vec3>,
 }
+
+/// The factor's layout: faer's choice between its simplicial (column by column) and
+/// supernodal (dense blocks) Cholesky from the flop count per factor entry. For beam chains
+/// and frames it takes the simplicial one, whose solves are also twice as fast.
+pub(crate) const FACTOR_LAYOUT: SupernodalThreshold = SupernodalThreshold::AUTO;
 
 /// A pivot below this fraction of its diagonal entry marks a (numerically) singular K. For a
 /// connected tube frame the smallest ratio is of order (r/L)²/n_elements, far above it.
 const PIVOT_RATIO_MIN: f64 = 1e-14;
 
 impl LinearBeamSolver {
-    /// Validates the model, assembles K and factors the reduced stiffness.
+    /// Validates the model, assembles K, orders and analyses the sparsity of the reduced
+    /// stiffness and factors it.
     ///
     /// Errors: any [`BeamModel::validate`] error; [`StructError::SingularStiffness`] if the
     /// reduced K is not positive definite.
     pub fn new<E: BeamElementKind>(model: &BeamModel<E>) -> Result<Self, StructError> {
+        Self::with_layout(model, FACTOR_LAYOUT)
+    }
+
+    fn with_layout<E: BeamElementKind>(
+        model: &BeamModel<E>,
+        layout: SupernodalThreshold,
+    ) -> Result<Self, StructError> {
         model.validate()?;
+        if model.support == Support::Free {
+            return Err(StructError::FreeStructure);
+        }
         let n_nodes = model.nodes.len();
-        let support_node = model.support.node();
-        let k = assemble_stiffness_dense(model);
-        let free: Vec<usize> = (0..6 * n_nodes)
-            .filter(|&dof| !model.support.is_fixed(dof))
-            .collect();
-        let nf = free.len();
-        let mut l = Mat::<f64>::zeros(nf, nf);
-        for (jj, &j) in free.iter().enumerate() {
-            for (ii, &i) in free.iter().enumerate().skip(jj) {
-                l[(ii, jj)] = k[(i, j)];
-            }
-        }
-        let diag: Vec<f64> = (0..nf).map(|i| l[(i, i)]).collect();
-        let par = Par::Seq;
-        let mut mem = MemBuffer::new(llt::factor::cholesky_in_place_scratch::<f64>(
-            nf,
-            par,
-            Default::default(),
-        ));
-        llt::factor::cholesky_in_place(
-            l.as_mut(),
-            Default::default(),
-            par,
-            MemStack::new(&mut mem),
-            Default::default(),
+        let pattern = stiffness_pattern(model);
+        let mut k_values = vec![0.0; pattern.row_idx().len()];
+        assemble_stiffness_values_into(model, pattern.as_ref(), &mut k_values);
+        let free = elimination_order(pattern.as_ref(), n_nodes, |dof| model.support.is_fixed(dof));
+        let params = CholeskySymbolicParams {
+            supernodal_flop_ratio_threshold: layout,
+            ..Default::default()
+        };
+        // The upper triangle's pattern decides the layout; the factorisation then reads the
+        // triangle that layout works on, so that faer copies nothing.
+        let (mut k_ff_pattern, mut k_ff_source) =
+            reduced_pattern(pattern.as_ref(), &free, Side::Upper);
+        let symbolic = factorize_symbolic_cholesky(
+            k_ff_pattern.as_ref(),
+            Side::Upper,
+            SymmetricOrdering::Identity,
+            params,
         )
-        .map_err(|e| match e {
-            llt::factor::LltError::NonPositivePivot { index } => {
-                StructError::SingularStiffness { dof: free[index] }
-            }
-        })?;
-        for (i, &d) in diag.iter().enumerate() {
-            let pivot = l[(i, i)] * l[(i, i)];
-            if pivot.is_nan() || pivot <= PIVOT_RATIO_MIN * d {
-                return Err(StructError::SingularStiffness { dof: free[i] });
-            }
+        .expect("symbolic Cholesky of the beam stiffness (out of memory or index overflow)");
+        if factor_side(&symbolic) == Side::Lower {
+            (k_ff_pattern, k_ff_source) = reduced_pattern(pattern.as_ref(), &free, Side::Lower);
         }
-        for j in 0..nf {
-            for i in 0..j {
-                l[(i, j)] = 0.0;
-            }
-        }
+        let k_ff_values: Vec<f64> = k_ff_source.iter().map(|&p| k_values[p]).collect();
+        let mut l_values = vec![0.0; symbolic.len_val()];
+        factor_numeric(
+            &symbolic,
+            SparseColMatRef::new(k_ff_pattern.as_ref(), &k_ff_values),
+            &free,
+            &mut l_values,
+        )?;
+        let spare = [
+            vec![0.0; k_values.len()],
+            vec![0.0; k_ff_values.len()],
+            vec![0.0; l_values.len()],
+        ];
         Ok(Self {
             n_nodes,
-            support_node,
+            support: model.support,
+            element_nodes: model.elements.iter().map(|e| e.nodes()).collect(),
             free,
-            k,
-            l,
+            k_pattern: pattern,
+            k_values,
+            k_ff_pattern,
+            k_ff_values,
+            k_ff_source,
+            symbolic: Arc::new(symbolic),
+            l_values,
+            spare,
             nodes: model.nodes.clone(),
         })
+    }
+
+    /// Rebuilds the solver for `model`, a model of the same topology as the one the solver was
+    /// built for (the same number of nodes, the same node pair for every element, the same
+    /// support) with other sections, materials, orientations or node positions: reassembles K
+    /// on the same pattern and redoes only the numeric factorisation, reusing the ordering and
+    /// the symbolic factorisation, into kept buffers. The result equals
+    /// [`LinearBeamSolver::new`]`(model)` entry for entry.
+    ///
+    /// Errors: any [`BeamModel::validate`] error; [`StructError::TopologyChanged`] naming what
+    /// differs; [`StructError::SingularStiffness`] as for [`LinearBeamSolver::new`]. On an
+    /// error the solver is unchanged.
+    pub fn refactor<E: BeamElementKind>(
+        &mut self,
+        model: &BeamModel<E>,
+    ) -> Result<(), StructError> {
+        model.validate()?;
+        self.check_topology(model)?;
+        let [k_values, k_ff_values, l_values] = &mut self.spare;
+        assemble_stiffness_values_into(model, self.k_pattern.as_ref(), k_values);
+        for (v, &p) in k_ff_values.iter_mut().zip(&self.k_ff_source) {
+            *v = k_values[p];
+        }
+        factor_numeric(
+            &self.symbolic,
+            SparseColMatRef::new(self.k_ff_pattern.as_ref(), k_ff_values),
+            &self.free,
+            l_values,
+        )?;
+        std::mem::swap(&mut self.k_values, k_values);
+        std::mem::swap(&mut self.k_ff_values, k_ff_values);
+        std::mem::swap(&mut self.l_values, l_values);
+        self.nodes.clone_from(&model.nodes);
+        Ok(())
+    }
+
+    fn check_topology<E: BeamElementKind>(&self, model: &BeamModel<E>) -> Result<(), StructError> {
+        let changed = |what, expected: String, found: String, element| {
+            Err(StructError::TopologyChanged {
+                what,
+                expected,
+                found,
+                element,
+            })
+        };
+        if model.nodes.len() != self.n_nodes {
+            return changed(
+                "number of nodes",
+                self.n_nodes.to_string(),
+                model.nodes.len().to_string(),
+                None,
+            );
+        }
+        if model.elements.len() != self.element_nodes.len() {
+            return changed(
+                "number of elements",
+                self.element_nodes.len().to_string(),
+                model.elements.len().to_string(),
+                None,
+            );
+        }
+        if let Some((e, (el, old))) = model
+            .elements
+            .iter()
+            .zip(&self.element_nodes)
+            .enumerate()
+            .find(|(_, (el, old))| el.nodes() != **old)
+        {
+            return changed(
+                "element nodes",
+                format!("{old:?}"),
+                format!("{:?}", el.nodes()),
+                Some(e),
+            );
+        }
+        if model.support != self.support {
+            return changed(
+                "support",
+                format!("{:?}", self.support),
+                format!("{:?}", model.support),
+                None,
+            );
+        }
+        Ok(())
     }
 
     /// The number of nodes of the model.
@@ -140,14 +301,13 @@ impl LinearBeamSolver {
             .collect())
     }
 
+    /// Solves P K_ff Pᵀ x = b in place; the rows of `rhs` are in elimination order (`free`).
     fn solve_reduced_in_place(&self, rhs: faer::MatMut<'_, f64>) {
-        let mut mem = MemBuffer::new(llt::solve::solve_in_place_scratch::<f64>(
-            self.free.len(),
-            rhs.ncols(),
-            Par::Seq,
-        ));
-        llt::solve::solve_in_place_with_conj(
-            self.l.as_ref(),
+        let mut mem = MemBuffer::new(
+            self.symbolic
+                .solve_in_place_scratch::<f64>(rhs.ncols(), Par::Seq),
+        );
+        LltRef::new(&self.symbolic, &self.l_values).solve_in_place_with_conj(
             Conj::No,
             rhs,
             Par::Seq,
@@ -188,8 +348,13 @@ impl LinearBeamSolver {
     /// The assembled global stiffness K (6n × 6n, DOF = 6 × node + component, components
     /// u_x u_y u_z θ_x θ_y θ_z), before the support is applied: singular, with the six rigid
     /// modes in its null space. This is ∂(K u)/∂u for the coupled Newton solver.
-    pub fn stiffness_matrix(&self) -> MatRef<'_, f64> {
-        self.k.as_ref()
+    ///
+    /// Compressed sparse columns, both triangles stored, row indices sorted, on the structural
+    /// pattern of [`super::assembly::stiffness_pattern`] (6 × 6 blocks for every node and every
+    /// node pair an element joins; a stored entry may be an exact zero). Its entries equal
+    /// those of [`super::assemble_stiffness_dense`]; `.to_dense()` gives the dense matrix.
+    pub fn stiffness_matrix(&self) -> SparseColMatRef<'_, usize, f64> {
+        SparseColMatRef::new(self.k_pattern.as_ref(), &self.k_values)
     }
 
     /// The internal (elastic) nodal forces K u \[N, N m\].
@@ -197,11 +362,12 @@ impl LinearBeamSolver {
         let uv = u.to_vector();
         let n = 6 * self.n_nodes;
         debug_assert_eq!(uv.len(), n);
+        let (col_ptr, row_idx) = (self.k_pattern.col_ptr(), self.k_pattern.row_idx());
         let mut f = vec![0.0; n];
         for (j, &uj) in uv.iter().enumerate() {
             if uj != 0.0 {
-                for (i, fi) in f.iter_mut().enumerate() {
-                    *fi += self.k[(i, j)] * uj;
+                for p in col_ptr[j]..col_ptr[j + 1] {
+                    f[row_idx[p]] += self.k_values[p] * uj;
                 }
             }
         }
@@ -223,12 +389,185 @@ impl LinearBeamSolver {
 
     /// The supported node.
     pub fn support_node(&self) -> usize {
-        self.support_node
+        // A free structure is refused by `new`, so every solver has a supported node.
+        self.support.node().unwrap_or(0)
     }
 
     /// The node positions the solver was built for \[m\].
     pub fn nodes(&self) -> &[flexaero_core::Vec3] {
         &self.nodes
+    }
+}
+
+/// The free DOFs in elimination order: an approximate-minimum-degree ordering (AMD, faer) of
+/// the node graph of K (one vertex per 6 × 6 block), each node's free DOFs then together in
+/// ascending order; `is_fixed(dof)` names the supported DOFs (e.g. [`Support::is_fixed`]).
+pub(crate) fn elimination_order(
+    k: SymbolicSparseColMatRef<'_, usize>,
+    n_nodes: usize,
+    is_fixed: impl Fn(usize) -> bool,
+) -> Vec<usize> {
+    // Every column of a node holds the rows of that node and of its neighbours, 6 per node.
+    let mut col_ptr = Vec::with_capacity(n_nodes + 1);
+    col_ptr.push(0);
+    let mut row_idx = Vec::with_capacity(k.row_idx().len() / 36);
+    for node in 0..n_nodes {
+        let rows = &k.row_idx()[k.col_ptr()[6 * node]..k.col_ptr()[6 * node + 1]];
+        row_idx.extend(rows.iter().step_by(6).map(|&r| r / 6));
+        col_ptr.push(row_idx.len());
+    }
+    let graph = SymbolicSparseColMatRef::new_checked(n_nodes, n_nodes, &col_ptr, None, &row_idx);
+    let mut fwd = vec![0usize; n_nodes];
+    let mut inv = vec![0usize; n_nodes];
+    let mut mem = MemBuffer::new(amd::order_scratch::<usize>(n_nodes, row_idx.len()));
+    amd::order(
+        &mut fwd,
+        &mut inv,
+        graph,
+        amd::Control::default(),
+        MemStack::new(&mut mem),
+    )
+    .expect("AMD ordering of the beam's node graph (out of memory or index overflow)");
+    fwd.iter()
+        .flat_map(|&node| 6 * node..6 * node + 6)
+        .filter(|&dof| !is_fixed(dof))
+        .collect()
+}
+
+/// The pattern of the reduced stiffness P K_ff Pᵀ, `free` (global DOFs in elimination order,
+/// each node's free DOFs together and ascending, as [`elimination_order`] gives them) naming
+/// its rows and columns, on the `side` the factorisation reads; and for each of its entries
+/// the index of the same entry in K's values. Built node block by node block: the row blocks
+/// of a column are sorted once per node, by where their node comes in the elimination.
+pub(crate) fn reduced_pattern(
+    k: SymbolicSparseColMatRef<'_, usize>,
+    free: &[usize],
+    side: Side,
+) -> (SymbolicSparseColMat<usize>, Vec<usize>) {
+    let mut position = vec![usize::MAX; k.ncols()];
+    for (ii, &dof) in free.iter().enumerate() {
+        position[dof] = ii;
+    }
+    let (col_ptr, row_idx) = (k.col_ptr(), k.row_idx());
+    let mut ff_col_ptr = Vec::with_capacity(free.len() + 1);
+    ff_col_ptr.push(0);
+    let capacity = row_idx.len() / 2 + free.len();
+    let mut ff_row_idx = Vec::with_capacity(capacity);
+    let mut source = Vec::with_capacity(capacity);
+    // The 6-row blocks of the current node's columns: (first reduced row, offset in the column).
+    let mut blocks: Vec<(usize, usize)> = Vec::new();
+    for (jj, &j) in free.iter().enumerate() {
+        let start = col_ptr[j];
+        if jj == 0 || free[jj - 1] / 6 != j / 6 {
+            blocks.clear();
+            for offset in (0..col_ptr[j + 1] - start).step_by(6) {
+                let base = row_idx[start + offset];
+                if let Some(first) = (base..base + 6)
+                    .map(|dof| position[dof])
+                    .find(|&ii| ii != usize::MAX)
+                {
+                    blocks.push((first, offset));
+                }
+            }
+            blocks.sort_unstable();
+        }
+        for &(_, offset) in &blocks {
+            for p in start + offset..start + offset + 6 {
+                let ii = position[row_idx[p]];
+                let keep = ii != usize::MAX
+                    && match side {
+                        Side::Upper => ii <= jj,
+                        Side::Lower => ii >= jj,
+                    };
+                if keep {
+                    ff_row_idx.push(ii);
+                    source.push(p);
+                }
+            }
+        }
+        ff_col_ptr.push(ff_row_idx.len());
+    }
+    let n = free.len();
+    (
+        SymbolicSparseColMat::new_checked(n, n, ff_col_ptr, None, ff_row_idx),
+        source,
+    )
+}
+
+/// The triangle of K_ff the factorisation of `symbolic` reads without a copy.
+pub(crate) fn factor_side(symbolic: &SymbolicCholesky<usize>) -> Side {
+    match symbolic.raw() {
+        SymbolicCholeskyRaw::Simplicial(_) => Side::Upper,
+        SymbolicCholeskyRaw::Supernodal(_) => Side::Lower,
+    }
+}
+
+/// Writes the numeric Cholesky factor of the reduced stiffness `k_ff` (in elimination order, on
+/// the triangle [`factor_side`]) on `symbolic` into `l_values`, checked for numerical singularity: every pivot
+/// L_ii² at least [`PIVOT_RATIO_MIN`] times its diagonal entry of K_ff, in elimination order.
+/// The first failing pivot names its global DOF (`free[i]`).
+pub(crate) fn factor_numeric(
+    symbolic: &SymbolicCholesky<usize>,
+    k_ff: SparseColMatRef<'_, usize, f64>,
+    free: &[usize],
+    l_values: &mut [f64],
+) -> Result<(), StructError> {
+    let par = Par::Seq;
+    let side = factor_side(symbolic);
+    let mut mem =
+        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
+    let result = symbolic.factorize_numeric_llt(
+        l_values,
+        k_ff,
+        side,
+        Default::default(),
+        par,
+        MemStack::new(&mut mem),
+        Default::default(),
+    );
+    if let Err(LltError::NonPositivePivot { index }) = result {
+        // faer 0.24's simplicial kernel reports the step after the failing one, the
+        // supernodal kernel the failing step itself.
+        let step = match symbolic.raw() {
+            SymbolicCholeskyRaw::Simplicial(_) => index.saturating_sub(1),
+            SymbolicCholeskyRaw::Supernodal(_) => index,
+        };
+        return Err(StructError::SingularStiffness {
+            dof: free[step.min(free.len() - 1)],
+        });
+    }
+    let (col_ptr, values) = (k_ff.col_ptr(), k_ff.val());
+    for (i, &l_ii) in factor_diagonal(symbolic, l_values).iter().enumerate() {
+        // Sorted rows: the diagonal is the last entry of an upper column, the first of a lower.
+        let k_ii = match side {
+            Side::Upper => values[col_ptr[i + 1] - 1],
+            Side::Lower => values[col_ptr[i]],
+        };
+        let pivot = l_ii * l_ii;
+        if pivot.is_nan() || pivot <= PIVOT_RATIO_MIN * k_ii {
+            return Err(StructError::SingularStiffness { dof: free[i] });
+        }
+    }
+    Ok(())
+}
+
+/// The diagonal of L in elimination order.
+pub(crate) fn factor_diagonal(symbolic: &SymbolicCholesky<usize>, l_values: &[f64]) -> Vec<f64> {
+    match symbolic.raw() {
+        // Each column of a simplicial factor starts with its diagonal entry.
+        SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr()[..s.ncols()]
+            .iter()
+            .map(|&p| l_values[p])
+            .collect(),
+        SymbolicCholeskyRaw::Supernodal(s) => {
+            let l = SupernodalLltRef::new(s, l_values);
+            let mut diag = Vec::with_capacity(s.ncols());
+            for sn in 0..s.n_supernodes() {
+                let block = l.supernode(sn).val();
+                diag.extend((0..block.ncols()).map(|j| block[(j, j)]));
+            }
+            diag
+        }
     }
 }
 
@@ -238,5 +577,341 @@ fn load_component(loads: &NodalLoads, dof: usize) -> f64 {
         loads.force[node][c]
     } else {
         loads.moment[node][c - 3]
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use crate::beam::assembly::assemble_stiffness_dense;
+    use crate::samples::cantilever_tube;
+    use crate::{BeamElement, IsotropicMaterial, TubeSection};
+    use faer::linalg::solvers::Solve;
+    use flexaero_core::Vec3;
+
+    fn tube(outer_radius: f64, wall_thickness: f64) -> TubeSection {
+        TubeSection {
+            outer_radius,
+            wall_thickness,
+        }
+    }
+
+    fn cantilever(n: usize) -> BeamModel {
+        cantilever_tube(
+            n,
+            Vec3::zeros(),
+            Vec3::new(0.2, 1.0, 0.1),
+            8.0,
+            Vec3::new(0.1, 0.0, 1.0),
+            tube(0.05, 0.004),
+            IsotropicMaterial::aluminium_7075(),
+        )
+    }
+
+    /// A ladder of `bays` bays (two spars along y, 1 m apart, joined by a rung at every
+    /// station: closed loops) with a strut up from the middle of the first spar: a branched
+    /// frame with cycles, clamped at the root of the first spar.
+    pub(crate) fn ladder(bays: usize) -> BeamModel {
+        let material = IsotropicMaterial::aluminium_7075();
+        let mut nodes = Vec::new();
+        for i in 0..=bays {
+            let y = 0.5 * i as f64;
+            nodes.push(Vec3::new(0.0, y, 0.0));
+            nodes.push(Vec3::new(1.0, y + 0.1 * (i % 3) as f64, 0.05 * i as f64));
+        }
+        nodes.push(Vec3::new(0.0, 0.25 * bays as f64, 1.5));
+        let element = |a: usize, b: usize, orientation: Vec3, r: f64| BeamElement {
+            nodes: [a, b],
+            section: tube(r, 0.1 * r),
+            material,
+            orientation,
+        };
+        let mut elements = Vec::new();
+        for i in 0..bays {
+            elements.push(element(2 * i, 2 * i + 2, Vec3::z(), 0.04));
+            elements.push(element(2 * i + 1, 2 * i + 3, Vec3::z(), 0.03));
+        }
+        for i in 0..=bays {
+            elements.push(element(2 * i, 2 * i + 1, Vec3::z(), 0.02));
+        }
+        elements.push(element(2 * (bays / 2), nodes.len() - 1, Vec3::x(), 0.02));
+        BeamModel {
+            nodes,
+            elements,
+            support: Support::Clamped { node: 0 },
+        }
+    }
+
+    fn loads(n_nodes: usize) -> NodalLoads {
+        let mut loads = NodalLoads::zeros(n_nodes);
+        for (i, (f, m)) in loads.force.iter_mut().zip(&mut loads.moment).enumerate() {
+            let s = i as f64;
+            *f = Vec3::new(10.0 * s.sin(), 20.0 * s.cos(), 100.0 + s);
+            *m = Vec3::new(5.0 * s.cos(), -3.0, 2.0 * s.sin());
+        }
+        loads
+    }
+
+    fn max_relative_difference(a: &NodalDisplacements, b: &NodalDisplacements) -> f64 {
+        let (a, b) = (a.to_vector(), b.to_vector());
+        let scale = b.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs() / scale)
+            .fold(0.0, f64::max)
+    }
+
+    /// The dense reduced K_ff (natural order) and its free DOFs.
+    fn dense_reduced(model: &BeamModel) -> (Mat<f64>, Vec<usize>) {
+        let k = assemble_stiffness_dense(model);
+        let free: Vec<usize> = (0..6 * model.nodes.len())
+            .filter(|&dof| !model.support.is_fixed(dof))
+            .collect();
+        let k_ff = Mat::<f64>::from_fn(free.len(), free.len(), |i, j| k[(free[i], free[j])]);
+        (k_ff, free)
+    }
+
+    /// The round-off two backward-stable solutions of K_ff u = f may differ by, relative to
+    /// max |u|: a few κ(K_ff) ε (Higham 2002, §10.1).
+    fn round_off_bound(model: &BeamModel) -> f64 {
+        let eigenvalues = dense_reduced(model)
+            .0
+            .self_adjoint_eigenvalues(Side::Lower)
+            .unwrap();
+        let (min, max) = eigenvalues
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        10.0 * max / min * f64::EPSILON
+    }
+
+    /// u from a dense Cholesky of the dense reduced K (the solver this one replaced).
+    fn dense_solution(model: &BeamModel, loads: &NodalLoads) -> NodalDisplacements {
+        let (k_ff, free) = dense_reduced(model);
+        let f = loads.to_vector();
+        let rhs = Mat::<f64>::from_fn(free.len(), 1, |i, _| f[free[i]]);
+        let x = k_ff.llt(Side::Lower).unwrap().solve(&rhs);
+        let mut u = vec![0.0; f.len()];
+        for (i, &dof) in free.iter().enumerate() {
+            u[dof] = x[(i, 0)];
+        }
+        NodalDisplacements::from_vector(&u)
+    }
+
+    #[test]
+    fn sparse_solution_matches_a_dense_cholesky() {
+        for model in [cantilever(40), ladder(12)] {
+            let f = loads(model.nodes.len());
+            let u = LinearBeamSolver::new(&model).unwrap().solve(&f).unwrap();
+            let d = max_relative_difference(&u, &dense_solution(&model, &f));
+            let bound = round_off_bound(&model);
+            assert!(d < bound, "{d:e} (bound {bound:e})");
+        }
+    }
+
+    #[test]
+    fn both_factor_layouts_give_the_same_displacements() {
+        let model = ladder(12);
+        let f = loads(model.nodes.len());
+        let simplicial =
+            LinearBeamSolver::with_layout(&model, SupernodalThreshold::FORCE_SIMPLICIAL).unwrap();
+        let supernodal =
+            LinearBeamSolver::with_layout(&model, SupernodalThreshold::FORCE_SUPERNODAL).unwrap();
+        assert!(matches!(
+            simplicial.symbolic.raw(),
+            SymbolicCholeskyRaw::Simplicial(_)
+        ));
+        assert!(matches!(
+            supernodal.symbolic.raw(),
+            SymbolicCholeskyRaw::Supernodal(_)
+        ));
+        let d = max_relative_difference(
+            &simplicial.solve(&f).unwrap(),
+            &supernodal.solve(&f).unwrap(),
+        );
+        let bound = round_off_bound(&model);
+        assert!(d < bound, "{d:e} (bound {bound:e})");
+    }
+
+    #[test]
+    fn refactor_after_new_wall_thicknesses_matches_a_fresh_solver() {
+        for model in [cantilever(30), ladder(10)] {
+            let f = loads(model.nodes.len());
+            let mut solver = LinearBeamSolver::new(&model).unwrap();
+            let mut thicker = model.clone();
+            for (e, el) in thicker.elements.iter_mut().enumerate() {
+                el.section.wall_thickness *= 1.0 + 0.5 * ((e % 7) as f64 / 7.0);
+            }
+            // Node positions may change too (the same topology).
+            thicker.nodes[3] += Vec3::new(0.01, -0.02, 0.03);
+            solver.refactor(&thicker).unwrap();
+            let fresh = LinearBeamSolver::new(&thicker).unwrap();
+            let d = max_relative_difference(&solver.solve(&f).unwrap(), &fresh.solve(&f).unwrap());
+            assert!(d < 1e-12, "{d:e}");
+            assert_eq!(solver.nodes(), fresh.nodes());
+            assert_eq!(
+                solver.stiffness_matrix().to_dense(),
+                fresh.stiffness_matrix().to_dense()
+            );
+            // And back: the original design's displacements again.
+            solver.refactor(&model).unwrap();
+            let d = max_relative_difference(
+                &solver.solve(&f).unwrap(),
+                &LinearBeamSolver::new(&model).unwrap().solve(&f).unwrap(),
+            );
+            assert!(d < 1e-12, "{d:e}");
+        }
+    }
+
+    #[test]
+    fn refactor_rejects_another_topology_and_keeps_the_solver() {
+        let model = ladder(6);
+        let f = loads(model.nodes.len());
+        let mut solver = LinearBeamSolver::new(&model).unwrap();
+        let before = solver.solve(&f).unwrap();
+        let mut rewired = model.clone();
+        rewired.elements[4].nodes = [4, 7];
+        let mut fewer = model.clone();
+        fewer.elements.pop();
+        fewer.nodes.pop();
+        let mut more_elements = model.clone();
+        more_elements.elements.push(BeamElement {
+            nodes: [0, 3],
+            ..model.elements[0]
+        });
+        let mut held_elsewhere = model.clone();
+        held_elsewhere.support = Support::Clamped { node: 1 };
+        for (changed, what, element) in [
+            (&rewired, "element nodes", Some(4)),
+            (&fewer, "number of nodes", None),
+            (&more_elements, "number of elements", None),
+            (&held_elsewhere, "support", None),
+        ] {
+            changed.validate().unwrap();
+            match solver.refactor(changed) {
+                Err(e @ StructError::TopologyChanged { .. }) => {
+                    let StructError::TopologyChanged {
+                        what: found,
+                        element: at,
+                        ..
+                    } = &e
+                    else {
+                        unreachable!()
+                    };
+                    assert_eq!((*found, *at), (what, element));
+                    assert!(e.to_string().contains(what), "{e}");
+                }
+                other => panic!("{what}: expected TopologyChanged, got {other:?}"),
+            }
+        }
+        assert_eq!(
+            StructError::TopologyChanged {
+                what: "element nodes",
+                expected: "[4, 6]".into(),
+                found: "[4, 7]".into(),
+                element: Some(4),
+            }
+            .to_string(),
+            "element nodes (element 4) differs from the solver's: [4, 7] instead of [4, 6] \
+             (refactor keeps the topology; build a new solver)"
+        );
+        assert_eq!(solver.solve(&f).unwrap(), before);
+    }
+
+    #[test]
+    fn refactor_reports_a_singular_stiffness_and_keeps_the_solver() {
+        let model = cantilever(6);
+        let f = loads(model.nodes.len());
+        let mut solver = LinearBeamSolver::new(&model).unwrap();
+        let before = solver.solve(&f).unwrap();
+        // I = π r⁴/4 underflows to zero: no bending stiffness beyond node 3.
+        let mut soft = model.clone();
+        soft.elements[3].section = tube(1e-90, 1e-90);
+        for layout in [
+            SupernodalThreshold::FORCE_SIMPLICIAL,
+            SupernodalThreshold::FORCE_SUPERNODAL,
+        ] {
+            match LinearBeamSolver::with_layout(&soft, layout) {
+                Err(StructError::SingularStiffness { dof }) => {
+                    assert!((4..=6).contains(&(dof / 6)), "dof {dof}")
+                }
+                other => panic!("expected SingularStiffness, got {other:?}"),
+            }
+        }
+        match solver.refactor(&soft) {
+            Err(StructError::SingularStiffness { dof }) => {
+                assert!((4..=6).contains(&(dof / 6)), "dof {dof}")
+            }
+            other => panic!("expected SingularStiffness, got {other:?}"),
+        }
+        assert_eq!(solver.solve(&f).unwrap(), before);
+        assert_eq!(
+            solver.stiffness_matrix().to_dense(),
+            assemble_stiffness_dense(&model)
+        );
+    }
+
+    #[test]
+    fn a_failing_pivot_names_its_global_dof_in_both_layouts() {
+        // K_ff in elimination order (upper triangle): diag(4, 1, k₂₂, 2) with K₁₂ = 1. For
+        // k₂₂ = −1 the factorisation stops at step 2 (a negative pivot); for k₂₂ = 1 + 1e-15
+        // the pivot k₂₂ − 1 is a rounding residue, 1e-15 of its diagonal, below the pivot
+        // ratio. Step 2 is reduced DOF 2, global DOF 15.
+        let free = [12, 13, 15, 14];
+        let upper =
+            SymbolicSparseColMat::new_checked(4, 4, vec![0, 1, 2, 4, 5], None, vec![0, 1, 1, 2, 3]);
+        // The lower triangle stores its entries in the same order.
+        let lower =
+            SymbolicSparseColMat::new_checked(4, 4, vec![0, 1, 3, 4, 5], None, vec![0, 1, 2, 2, 3]);
+        for layout in [
+            SupernodalThreshold::FORCE_SIMPLICIAL,
+            SupernodalThreshold::FORCE_SUPERNODAL,
+        ] {
+            let params = CholeskySymbolicParams {
+                supernodal_flop_ratio_threshold: layout,
+                ..Default::default()
+            };
+            let symbolic = factorize_symbolic_cholesky(
+                upper.as_ref(),
+                Side::Upper,
+                SymmetricOrdering::Identity,
+                params,
+            )
+            .unwrap();
+            let pattern = match factor_side(&symbolic) {
+                Side::Upper => &upper,
+                Side::Lower => &lower,
+            };
+            let mut l = vec![0.0; symbolic.len_val()];
+            for (k22, singular) in [(-1.0, true), (1.0 + 1e-15, true), (1.5, false)] {
+                let values = [4.0, 1.0, 1.0, k22, 2.0];
+                let result = factor_numeric(
+                    &symbolic,
+                    SparseColMatRef::new(pattern.as_ref(), &values),
+                    &free,
+                    &mut l,
+                );
+                let expected = if singular {
+                    Err(StructError::SingularStiffness { dof: 15 })
+                } else {
+                    Ok(())
+                };
+                assert_eq!(result, expected, "{layout:?}, k22 = {k22}");
+            }
+        }
+    }
+
+    #[test]
+    fn internal_forces_and_reactions_balance_the_loads() {
+        let model = ladder(8);
+        let f = loads(model.nodes.len());
+        let solver = LinearBeamSolver::new(&model).unwrap();
+        let u = solver.solve(&f).unwrap();
+        let r = solver.reactions(&f, &u).to_vector();
+        let scale = f.to_vector().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        for (dof, value) in r.iter().enumerate() {
+            if !model.support.is_fixed(dof) {
+                assert!(value.abs() < 1e-9 * scale, "dof {dof}: {value:e}");
+            }
+        }
     }
 }

@@ -360,6 +360,30 @@ impl BoxBeamSection {
     }
 }
 
+impl BoxBeamSection {
+    /// Polar mass moment of inertia per unit length about the box centre (the beam axis),
+    /// Σ_walls (areal mass) ∫ (y² + z²) ds + ρ_core b h (b² + h²)/12 \[kg m\]; for a straight
+    /// wall from p to q, ∫ |r|² ds = L (|p|² + p·q + |q|²)/3 (thin walls on their mid-lines).
+    pub fn mass_moment_per_length(&self) -> f64 {
+        let walls: f64 = self
+            .walls()
+            .iter()
+            .map(|(w, p, q)| {
+                let length = (q[0] - p[0]).hypot(q[1] - p[1]);
+                let pp = p[0] * p[0] + p[1] * p[1];
+                let qq = q[0] * q[0] + q[1] * q[1];
+                let pq = p[0] * q[0] + p[1] * q[1];
+                w.areal_mass * length * (pp + pq + qq) / 3.0
+            })
+            .sum();
+        let (b, h) = (self.width, self.height);
+        walls
+            + self
+                .core
+                .map_or(0.0, |c| c.density * b * h * (b * b + h * h) / 12.0)
+    }
+}
+
 /// Saint-Venant torsion constant of a solid a × b rectangle (a ≥ b after sorting),
 /// J = (a b³/3) [1 − (192 b/(π⁵ a)) Σ_{n odd} tanh(nπa/(2b))/n⁵] \[m⁴\]
 /// (S. P. Timoshenko and J. N. Goodier, *Theory of Elasticity*, 3rd ed., 1970, §109); the

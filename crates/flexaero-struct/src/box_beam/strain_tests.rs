@@ -314,6 +314,7 @@ fn box_cantilever(sec: &BoxBeamSection) -> BeamModel<SectionBeamElement> {
                 section: ElementSection::Coupled {
                     stiffness,
                     mass_per_length: sec.mass_per_length(),
+                    mass_moment_per_length: sec.mass_moment_per_length(),
                 },
                 orientation: Vec3::z(),
             })

@@ -49,6 +49,7 @@ pub fn coupled_cantilever(
             section: ElementSection::Coupled {
                 stiffness,
                 mass_per_length,
+                mass_moment_per_length: 0.0,
             },
             orientation: Vec3::z(),
         })

@@ -205,7 +205,7 @@ impl Surface {
                         key: format!("{at}.structure.pillar_y_m"),
                         reason: format!(
                             "{} m needs a half-span model (symmetric = true): a full-span \
-                             structure is held free-free at y = 0",
+                             structure is clamped at its centre node (y = 0)",
                             st.pillar_y_m
                         ),
                     });

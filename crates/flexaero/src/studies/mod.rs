@@ -3,12 +3,15 @@
 //! - [`static_study`]: one static aeroelastic equilibrium (`kind = "static"`, the default).
 //! - [`sweep`]: a grid over dotted case keys of any study (`kind = "sweep"`).
 //! - [`polar`]: angle-of-attack polar of the flexible and the rigid vehicle (`kind = "polar"`).
+//! - [`modes`]: natural frequencies and mode shapes of the vehicle's structures
+//!   (`kind = "modes"`).
 //! - [`optimisation`]: gradient-based design optimisation with the coupled adjoint
 //!   (`kind = "optimisation"`).
 //!
 //! Studies of applications live in their own crates and join a registry with
 //! [`crate::study::Registry::with`] (the F1 rear-wing tailoring study: `flexaero-f1`).
 
+pub mod modes;
 pub mod optimisation;
 pub mod polar;
 pub mod static_study;
@@ -22,5 +25,6 @@ pub fn registry() -> Registry {
         .with(static_study::StaticStudy)
         .with(sweep::SweepStudy)
         .with(polar::PolarStudy)
+        .with(modes::ModesStudy)
         .with(optimisation::OptimisationStudy)
 }

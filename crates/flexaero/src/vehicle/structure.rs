@@ -126,11 +126,14 @@ fn structure_of(s: &Surface) -> Result<&Structure, FlexaeroError> {
 
 /// The beam's support: a half span clamped at its root node (y = 0), or held at the pillar
 /// node nearest to |y| = `pillar_y_m` with the symmetry conditions at the root; a full span
-/// free-free at its centre node.
+/// clamped at its centre node.
 fn support_of(s: &Surface, st: &Structure, nodes: &[Vec3]) -> Support {
     if !s.symmetric {
-        return Support::FreeFree {
-            reference_node: nodes.len() / 2,
+        // Clamped at the centre node: under the symmetric loads of a symmetric flight
+        // condition the same deformation as a half span clamped at its root (a free vehicle
+        // balanced by inertia relief is the free-flying aircraft's analysis).
+        return Support::Clamped {
+            node: nodes.len() / 2,
         };
     }
     let pillar_y = st.pillar_y_m;
@@ -442,6 +445,7 @@ pub fn build_box_beam(
             section: ElementSection::Coupled {
                 stiffness,
                 mass_per_length: section.mass_per_length(),
+                mass_moment_per_length: section.mass_moment_per_length(),
             },
             orientation: Vec3::new(twist.sin(), 0.0, twist.cos()),
         });
