@@ -175,8 +175,13 @@ fn schema_lists_every_case_key_with_its_unit() {
         "wall_thickness_m",
         "[surface.structure.material]",
         "yield_stress_pa",
+        "point_mass",
+        "nonstructural_mass_kg_m",
         "[coupling]",
         "tolerance",
+        "modes",
+        "n_modes",
+        "animation_frames",
     ] {
         assert!(text.contains(key), "schema lacks {key}:\n{text}");
     }

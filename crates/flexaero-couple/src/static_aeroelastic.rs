@@ -18,7 +18,8 @@ use flexaero_aero::{AeroError, FreeStream, VlmSettings, VlmSolution, VortexLatti
 use flexaero_core::Vec3;
 use flexaero_geom::SurfaceMesh;
 use flexaero_struct::{
-    BeamElement, BeamElementKind, BeamModel, LinearBeamSolver, NodalDisplacements, NodalLoads,
+    BeamElement, BeamElementKind, BeamModel, LinearBeamSolver, MassModel, NodalDisplacements,
+    NodalLoads,
 };
 
 use crate::CoupleError;
@@ -43,9 +44,13 @@ pub struct FlexibleSurface<T = SurfaceTransfer, E = BeamElement> {
     pub beam: BeamModel<E>,
     /// The displacement and load transfer between the beam and the surface's lattice.
     pub transfer: T,
-    /// Apply the beam's weight (consistent with its mass distribution,
-    /// [`BeamModel::gravity_loads`]) under the load case's gravity.
+    /// Apply the weight under the load case's gravity: the beam elements' own
+    /// ([`BeamModel::gravity_loads`], lumped half to each end node) and that of `masses`
+    /// (consistent with its mass matrix, [`MassModel::body_force_loads`]).
     pub weight: bool,
+    /// The mass that is not in the elements' sections: point masses (engines, payload,
+    /// ballast) and non-structural mass per length; empty for most wings.
+    pub masses: MassModel,
     /// Loads that depend neither on the deformation nor on the flight condition (point
     /// loads of a test, a fixed thrust) [N, N m]; usually zero.
     pub applied_loads: NodalLoads,
@@ -172,6 +177,9 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
                 let mut loads = f.applied_loads.clone();
                 if f.weight {
                     loads += &f.beam.gravity_loads(load.gravity);
+                    if !f.masses.is_empty() {
+                        loads += &f.masses.body_force_loads(&f.beam, load.gravity);
+                    }
                 }
                 loads
             })

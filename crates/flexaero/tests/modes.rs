@@ -11,6 +11,7 @@ use std::path::Path;
 use flexaero::Case;
 use flexaero::case::StudyTable;
 use flexaero::studies::modes::{ModesOutput, ModesRecord};
+use flexaero::studies::static_study::analyse_case;
 use flexaero::study::{DiskFolder, RunOptions, StudyRun};
 
 fn with_modes(case: &Case, settings: &[(&str, toml::Value)]) -> Case {
@@ -237,4 +238,140 @@ fn bad_modes_settings_name_the_key() {
         e.contains("study.n_modes = 151") && e.contains("150 free"),
         "{e}"
     );
+}
+
+/// The default case with `point_mass` tables added to its structure.
+fn with_point_masses(masses: &str) -> Case {
+    let text = Case::default_case().to_toml().unwrap();
+    let at = text.find("[surface.structure.material]").unwrap();
+    let mut text = text.clone();
+    text.insert_str(at, masses);
+    Case::from_toml(&text, "point-mass.toml").unwrap()
+}
+
+/// A tip mass given in the case file (`[[surface.structure.point_mass]]` at y = 7.5 m, half
+/// the spar's mass) lowers the first bending frequencies of both planes to the root of the
+/// cantilever-with-tip-mass equation 1 + cos βL cosh βL + r βL (cos βL sinh βL − sin βL
+/// cosh βL) = 0, r = M_t/(ρAL) = 0.5 (Blevins 1979, table 8-8): within 0.1 %.
+#[test]
+fn a_tip_mass_from_the_case_file_gives_the_tip_mass_frequency() {
+    let vehicle = flexaero::vehicle::Vehicle::build(&Case::default_case(), Path::new(".")).unwrap();
+    let tube = vehicle.structures[0].tube().unwrap();
+    let spar_mass = tube.mass();
+    let section = tube.elements[0].section;
+    let case = with_point_masses(&format!(
+        "[[surface.structure.point_mass]]\nname = \"tip tank\"\ny_m = 7.5\nmass_kg = {}\n\n",
+        0.5 * spar_mass
+    ));
+    let r = run(
+        &with_modes(&case, &[("n_modes", toml::Value::Integer(4))]),
+        "modes-tip-mass",
+    );
+    let st = &output(&r).description.structures[0];
+    assert!((st.mass_kg - 1.5 * spar_mass).abs() < 1e-10 * spar_mass);
+    let f = |x: f64| 1.0 + x.cos() * x.cosh() + 0.5 * x * (x.cos() * x.sinh() - x.sin() * x.cosh());
+    let (mut a, mut b) = (1.0_f64, 1.9_f64);
+    assert!(f(a) * f(b) < 0.0);
+    for _ in 0..100 {
+        let c = 0.5 * (a + b);
+        if (f(c) > 0.0) == (f(a) > 0.0) {
+            a = c;
+        } else {
+            b = c;
+        }
+    }
+    let beta_l = 0.5 * (a + b);
+    let (e, rho, l) = (71.7e9, 2810.0, 7.5_f64);
+    let want =
+        beta_l * beta_l * (e * section.second_moment() / (rho * section.area() * l.powi(4))).sqrt();
+    for m in &st.modes[..2] {
+        assert!(
+            ((m.omega_rad_s - want) / want).abs() < 1e-3,
+            "{} vs {want}",
+            m.omega_rad_s
+        );
+    }
+}
+
+/// The weight of a tip point mass W (include_weight) bends the sailplane's spar down by
+/// W L³/(3 EI) more than without it, within 1 % (the aerodynamic feedback of an unswept
+/// wing's bending is small, and a mass on the spar axis does not twist it); the point mass's
+/// offset adds its moment: a mass 0.1 m ahead of the spar twists the tip nose-down (x is
+/// downstream, so "ahead" is −x and its weight −W z gives the moment s × F with a −y
+/// component, nose-down about the spar).
+#[test]
+fn the_weight_of_a_point_mass_deflects_the_spar() {
+    let base = analyse_case(&Case::default_case(), Path::new(".")).unwrap();
+    let w = 30.0 * 9.80665;
+    let loaded = analyse_case(
+        &with_point_masses("[[surface.structure.point_mass]]\ny_m = 7.5\nmass_kg = 30.0\n\n"),
+        Path::new("."),
+    )
+    .unwrap();
+    let vehicle = &base.vehicle;
+    let section = vehicle.structures[0].tube().unwrap().elements[0].section;
+    let ei = 71.7e9 * section.second_moment();
+    let l: f64 = 7.5;
+    let want = w * l.powi(3) / (3.0 * ei);
+    let got = base.result.summary.tip_deflection - loaded.result.summary.tip_deflection;
+    assert!(((got - want) / want).abs() < 1e-2, "{got} vs {want}");
+    let ahead = analyse_case(
+        &with_point_masses(
+            "[[surface.structure.point_mass]]\ny_m = 7.5\nmass_kg = 30.0\noffset_m = [-0.1, 0.0, 0.0]\n\n",
+        ),
+        Path::new("."),
+    )
+    .unwrap();
+    assert!(
+        ahead.result.summary.tip_twist_deg < loaded.result.summary.tip_twist_deg,
+        "{} vs {}",
+        ahead.result.summary.tip_twist_deg,
+        loaded.result.summary.tip_twist_deg
+    );
+}
+
+/// Bad point masses name their key: a station off the beam, a negative mass, an inertia tensor
+/// that is not positive semi-definite; an optimisation case with a point mass is refused
+/// (its adjoint does not include their weight yet).
+#[test]
+fn bad_point_masses_name_their_key() {
+    let build = |masses: &str| {
+        let text = Case::default_case().to_toml().unwrap();
+        let at = text.find("[surface.structure.material]").unwrap();
+        let mut text = text.clone();
+        text.insert_str(at, masses);
+        Case::from_toml(&text, "bad.toml")
+            .and_then(|c| flexaero::vehicle::Vehicle::build(&c, Path::new(".")).map(|_| ()))
+    };
+    let e = build("[[surface.structure.point_mass]]\ny_m = 9.0\nmass_kg = 1.0\n\n")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("point_mass[0].y_m") && e.contains("spanwise extent"),
+        "{e}"
+    );
+    let e = build("[[surface.structure.point_mass]]\ny_m = 1.0\nmass_kg = -1.0\n\n")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("point_mass[0].mass_kg"), "{e}");
+    let e = build(
+        "[[surface.structure.point_mass]]\ny_m = 1.0\nmass_kg = 1.0\ninertia_kg_m2 = [1, 1, 1, 5, 0, 0]\n\n",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("point_mass[0].inertia_kg_m2") && e.contains("semi-definite"),
+        "{e}"
+    );
+    let sink = Case::from_file(Path::new("../../cases/sailplane-sink-speed.toml")).unwrap();
+    let text = sink.to_toml().unwrap();
+    let at = text.find("[surface.structure.material]").unwrap();
+    let mut text = text.clone();
+    text.insert_str(
+        at,
+        "[[surface.structure.point_mass]]\ny_m = 1.0\nmass_kg = 1.0\n\n",
+    );
+    let case = Case::from_toml(&text, "opt.toml").unwrap();
+    let e = flexaero::registry().check(&case).unwrap_err().to_string();
+    assert!(e.contains("point_mass") && e.contains("adjoint"), "{e}");
 }

@@ -501,6 +501,7 @@ impl CoupledResidual {
                 beam,
                 transfer: SurfaceTransfer::RigidLink(transfer),
                 weight: true,
+                masses: flexaero_struct::MassModel::default(),
                 applied_loads: NodalLoads::zeros(n_nodes),
             }],
         };

@@ -222,6 +222,55 @@ impl MassModel {
     fn nonstructural(&self, e: usize) -> f64 {
         self.nonstructural_per_length.get(e).copied().unwrap_or(0.0)
     }
+
+    /// Whether there is any mass in it.
+    pub fn is_empty(&self) -> bool {
+        self.point_masses.is_empty() && self.nonstructural_per_length.iter().all(|v| *v == 0.0)
+    }
+
+    /// The nodal loads of this mass (not the elements' own) in a uniform body-force field
+    /// `acceleration` \[m/s²\] (gravity, or −a of a rigid-body acceleration a), consistent with
+    /// its mass matrix: f = M Φ [a; 0] with M the non-structural element matrices and the point
+    /// masses — a point mass gives m a at its node and the moment s × (m a) of its offset, the
+    /// non-structural mass of an element its consistent load (the forces μ L a/2 and the end
+    /// moments ±μ L² a_⊥/12 of a uniform line load).
+    pub fn body_force_loads<E: BeamElementKind>(
+        &self,
+        model: &BeamModel<E>,
+        acceleration: Vec3,
+    ) -> NodalLoads {
+        let mut loads = NodalLoads::zeros(model.nodes.len());
+        for p in &self.point_masses {
+            let f = p.mass * acceleration;
+            loads.force[p.node] += f;
+            loads.moment[p.node] += p.offset.cross(&f);
+        }
+        for (e, &mu) in self.nonstructural_per_length.iter().enumerate() {
+            if mu == 0.0 {
+                continue;
+            }
+            let Some(rotation) = model.element_rotation(e) else {
+                continue;
+            };
+            let l = model.element_length(e);
+            let t = element_transformation(&rotation);
+            let m = t.transpose() * element_mass_local(l, mu, 0.0) * t;
+            let mut a = nalgebra::SVector::<f64, 12>::zeros();
+            for k in 0..3 {
+                a[k] = acceleration[k];
+                a[6 + k] = acceleration[k];
+            }
+            let f = m * a;
+            let nodes = model.elements[e].nodes();
+            for (end, &node) in nodes.iter().enumerate() {
+                for k in 0..3 {
+                    loads.force[node][k] += f[6 * end + k];
+                    loads.moment[node][k] += f[6 * end + 3 + k];
+                }
+            }
+        }
+        loads
+    }
 }
 
 /// The global-frame consistent mass matrix of element `e` with `extra_per_length` \[kg/m\]

@@ -33,6 +33,43 @@ pub struct Structure {
     /// Spanwise distance of the supporting pillar from the plane of symmetry [m] (0: clamped at
     /// the root).
     pub pillar_y_m: f64,
+    /// Point masses attached to the beam (`[[surface.structure.point_mass]]`).
+    pub point_mass: Vec<PointMassCase>,
+    /// Non-structural mass per unit span [kg/m] on every element (fuel, systems, skins that
+    /// carry no load).
+    pub nonstructural_mass_kg_m: f64,
+}
+
+impl PointMassCase {
+    /// The inertia tensor about its centre of gravity [kg m²].
+    pub fn inertia_tensor(&self) -> nalgebra::Matrix3<f64> {
+        let [xx, yy, zz, xy, xz, yz] = self.inertia_kg_m2;
+        nalgebra::Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+    }
+}
+
+/// A point mass attached to the beam node nearest to a spanwise station
+/// (`[[surface.structure.point_mass]]`): an engine, payload, ballast. On a half-span model
+/// (`symmetric = true`) it sits on the modelled half, and its mirror image on the other.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PointMassCase {
+    /// A name for messages and reports (e.g. "engine").
+    #[serde(default)]
+    pub name: String,
+    /// Spanwise station y [m] of the beam node it is attached to (the node nearest to it),
+    /// global y, within the surface's span.
+    pub y_m: f64,
+    /// Mass [kg], [0, 1e7].
+    pub mass_kg: f64,
+    /// Its centre of gravity relative to that node [m], global axes, each |component| ≤ 1e3.
+    #[serde(default)]
+    pub offset_m: [f64; 3],
+    /// Its inertia tensor about its own centre of gravity [kg m²], global axes, as
+    /// [I_xx, I_yy, I_zz, I_xy, I_xz, I_yz] (the tensor's off-diagonal entries, i.e. minus the
+    /// products of inertia ∫xy dm …); symmetric positive semi-definite. Default 0.
+    #[serde(default)]
+    pub inertia_kg_m2: [f64; 6],
 }
 
 /// The spar of a [`Structure`].
@@ -156,6 +193,16 @@ struct StructureKeys {
     /// the modelled part (a global support; smaller radii interpolate bending less accurately).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     rbf_support_radius_m: Option<f64>,
+    /// Point masses attached to the beam (engines, payload, ballast): `[[surface.structure.
+    /// point_mass]]` tables with `y_m`, `mass_kg`, optional `offset_m`, `inertia_kg_m2`, `name`.
+    /// Their weight joins the structure's when `include_weight`; they enter the modes study's
+    /// mass matrix. (Not yet in the optimisation's adjoint, which refuses them.)
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    point_mass: Vec<PointMassCase>,
+    /// Non-structural mass per unit span [kg/m], [0, 1e5], on every element (default 0); as
+    /// the point masses, its weight (consistent load) joins the structure's.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    nonstructural_mass_kg_m: f64,
     /// Half-span models (`symmetric = true`) only: spanwise distance of the supporting pillar
     /// from the plane of symmetry [m], [0, 0.9 × semi-span]; the beam node nearest to it is
     /// clamped and the root node on y = 0 gets the symmetry conditions (u_y = θ_x = θ_z = 0),
@@ -265,6 +312,8 @@ impl TryFrom<StructureKeys> for Structure {
             transfer: k.transfer,
             rbf_support_radius_m: k.rbf_support_radius_m,
             pillar_y_m: k.pillar_y_m,
+            point_mass: k.point_mass,
+            nonstructural_mass_kg_m: k.nonstructural_mass_kg_m,
         })
     }
 }
@@ -288,6 +337,8 @@ impl From<Structure> for StructureKeys {
             transfer: s.transfer,
             rbf_support_radius_m: s.rbf_support_radius_m,
             pillar_y_m: s.pillar_y_m,
+            point_mass: s.point_mass,
+            nonstructural_mass_kg_m: s.nonstructural_mass_kg_m,
         };
         match s.spar {
             Spar::Tube(t) => {
@@ -350,6 +401,44 @@ impl Structure {
                 open_closed(0.0, 1e4),
                 "(0, 1e4] m",
             )?;
+        }
+        check(
+            &format!("{at}.nonstructural_mass_kg_m"),
+            self.nonstructural_mass_kg_m,
+            closed(0.0, 1e5),
+            "[0, 1e5] kg/m",
+        )?;
+        for (i, p) in self.point_mass.iter().enumerate() {
+            let key = |k: &str| format!("{at}.point_mass[{i}].{k}");
+            check(&key("mass_kg"), p.mass_kg, closed(0.0, 1e7), "[0, 1e7] kg")?;
+            check(&key("y_m"), p.y_m, closed(-1e4, 1e4), "[-1e4, 1e4] m")?;
+            for (c, v) in p.offset_m.iter().enumerate() {
+                check(
+                    &format!("{}[{c}]", key("offset_m")),
+                    *v,
+                    closed(-1e3, 1e3),
+                    "[-1e3, 1e3] m",
+                )?;
+            }
+            for (c, v) in p.inertia_kg_m2.iter().enumerate() {
+                check(
+                    &format!("{}[{c}]", key("inertia_kg_m2")),
+                    *v,
+                    closed(-1e9, 1e9),
+                    "[-1e9, 1e9] kg m^2 (the principal moments must be >= 0)",
+                )?;
+            }
+            let j = p.inertia_tensor();
+            let smallest = j.symmetric_eigenvalues().min();
+            if smallest < -1e-12 * j.abs().max() {
+                return Err(FlexaeroError::OutOfRange {
+                    key: key("inertia_kg_m2"),
+                    value: smallest,
+                    range:
+                        "a positive semi-definite tensor (smallest principal moment >= 0 kg m^2)"
+                            .into(),
+                });
+            }
         }
         match &self.spar {
             Spar::Tube(t) => t.validate(at),
@@ -850,4 +939,8 @@ fn check_laminate(
         });
     }
     Ok(())
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }

@@ -249,9 +249,11 @@ impl Vehicle {
                     beam: beam.clone(),
                     transfer,
                     weight: st.include_weight,
+                    masses: structure.masses.clone(),
                     applied_loads: NodalLoads::zeros(beam.nodes.len()),
                 });
             }
+            let masses = structure.masses.clone();
             structures.push(SurfaceStructure {
                 surface: k,
                 ..structure
@@ -262,6 +264,7 @@ impl Vehicle {
                 beam,
                 transfer,
                 weight: st.include_weight,
+                masses,
             });
         }
         let lattice = AeroelasticConfiguration {

@@ -12,8 +12,8 @@ use flexaero_struct::box_beam::{
 };
 use flexaero_struct::laminate::{Laminate, PlyMaterial};
 use flexaero_struct::{
-    BeamElement, BeamModel, ElementSection, IsotropicMaterial, SectionBeamElement, Support,
-    TubeSection,
+    BeamElement, BeamModel, ElementSection, IsotropicMaterial, MassModel, PointMass,
+    SectionBeamElement, Support, TubeSection,
 };
 
 use crate::FlexaeroError;
@@ -36,6 +36,8 @@ pub struct SurfaceStructure {
     pub sections: StructureSections,
     /// KS aggregation parameter of the failure values.
     pub rho_ks: f64,
+    /// The mass not in the beam's sections: point masses, non-structural mass per length.
+    pub masses: MassModel,
 }
 
 /// The sections of a [`SurfaceStructure`]'s beam, by structural kind.
@@ -98,12 +100,69 @@ pub fn build_structure(
             (beam, StructureSections::CompositeBox { boxes, strengths })
         }
     };
+    let masses = mass_model(s, st, &beam)?;
     Ok(SurfaceStructure {
         surface: 0,
         beam,
         sections,
         rho_ks: st.rho_ks,
+        masses,
     })
+}
+
+/// The structure's point masses, each on the beam node nearest to its station, and its
+/// non-structural mass on every element. A station outside the beam's spanwise extent is an
+/// error naming the key.
+fn mass_model<E: flexaero_struct::BeamElementKind>(
+    s: &Surface,
+    st: &Structure,
+    beam: &BeamModel<E>,
+) -> Result<MassModel, FlexaeroError> {
+    let (lo, hi) = beam
+        .nodes
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| {
+            (lo.min(x.y), hi.max(x.y))
+        });
+    let mut point_masses = Vec::with_capacity(st.point_mass.len());
+    for (i, p) in st.point_mass.iter().enumerate() {
+        let slack = 1e-9 * (hi - lo).max(1.0);
+        if !(p.y_m >= lo - slack && p.y_m <= hi + slack) {
+            return Err(FlexaeroError::OutOfRange {
+                key: format!("surface '{}' structure.point_mass[{i}].y_m", s.name),
+                value: p.y_m,
+                range: format!("[{lo}, {hi}] m (the beam's spanwise extent)"),
+            });
+        }
+        let node = beam
+            .nodes
+            .iter()
+            .enumerate()
+            .min_by(|(_, a), (_, b)| (a.y - p.y_m).abs().total_cmp(&(b.y - p.y_m).abs()))
+            .map_or(0, |(n, _)| n);
+        point_masses.push(PointMass {
+            node,
+            mass: p.mass_kg,
+            offset: Vec3::from(p.offset_m),
+            inertia: p.inertia_tensor(),
+        });
+    }
+    let nonstructural_per_length = if st.nonstructural_mass_kg_m > 0.0 {
+        vec![st.nonstructural_mass_kg_m; beam.elements.len()]
+    } else {
+        Vec::new()
+    };
+    let masses = MassModel {
+        point_masses,
+        nonstructural_per_length,
+    };
+    masses
+        .validate(beam.nodes.len(), beam.elements.len())
+        .map_err(|source| FlexaeroError::Structure {
+            surface: s.name.clone(),
+            source,
+        })?;
+    Ok(masses)
 }
 
 /// The beam of a structural surface with [`SectionBeamElement`]s: the tubular spar

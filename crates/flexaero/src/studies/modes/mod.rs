@@ -170,6 +170,7 @@ impl ModesSettings {
 fn structure_modes<E: BeamElementKind>(
     surface: &str,
     beam: &BeamModel<E>,
+    masses: &MassModel,
     symmetric: bool,
     settings: &ModesSettings,
     key: &str,
@@ -203,9 +204,8 @@ fn structure_modes<E: BeamElementKind>(
             ),
         });
     }
-    let masses = MassModel::default();
     let k = assemble_stiffness_dense(beam);
-    let m = assemble_mass_dense(beam, &masses);
+    let m = assemble_mass_dense(beam, masses);
     let structure_error = |source| FlexaeroError::Structure {
         surface: surface.into(),
         source,
@@ -277,7 +277,7 @@ impl Study for ModesStudy {
             .iter()
             .map(|st| {
                 let s = &case.surface[st.surface];
-                structure_modes(&s.name, &st.beam, s.symmetric, settings, &key)
+                structure_modes(&s.name, &st.beam, &st.masses, s.symmetric, settings, &key)
             })
             .collect::<Result<Vec<_>, FlexaeroError>>()?;
         Ok(ModesOutput {

@@ -636,6 +636,13 @@ pub(crate) fn design_slots(
             "optimisation supports kind = \"tube\" with transfer = \"rigid-link\"",
         ));
     }
+    if !st.point_mass.is_empty() || st.nonstructural_mass_kg_m != 0.0 {
+        return Err(unsupported(
+            "surface[0].structure.point_mass / nonstructural_mass_kg_m",
+            "the optimisation's adjoint does not include the weight of point masses or \
+             non-structural mass yet: remove them from an optimisation case",
+        ));
+    }
     let mut slots = Vec::new();
     for (i, dv) in spec.design_variable.iter().enumerate() {
         let n = family_len(case, dv.name);
