@@ -625,3 +625,73 @@ fn a_free_support_has_six_rigid_body_modes_and_no_static_solution() {
     let e = LinearBeamSolver::new(&model).unwrap_err().to_string();
     assert!(e.contains("free") && e.contains("inertia relief"), "{e}");
 }
+
+/// The coupled bend–twist modes of a uniform cantilever whose section couples flap bending
+/// and torsion through its stiffness (a CAS composite box: U = ½∫(EI κ² + 2K κ θ' + GJ θ'²),
+/// K² = 0.5 EI GJ), against an independent Rayleigh–Ritz solution of the same beam (polynomial
+/// bases w = Σ a_i ξ^(i+2), θ = Σ b_j ξ^(j+1), ξ = y/L, 8 terms each, exact integrals; the
+/// Ritz frequencies converge from above; 7 and 8 terms agree within 1e-6 on these modes, 2e-4
+/// on the fourth, which is left out): the three lowest frequencies of the 40-element
+/// coupled-element model within 0.1 %.
+#[test]
+fn bend_twist_coupled_cantilever_modes_match_a_rayleigh_ritz_solution() {
+    let l: f64 = 2.0;
+    let (ei, gj): (f64, f64) = (2.0e4, 4.0e3);
+    let k_bt = (0.5 * ei * gj).sqrt();
+    let (mu, ip) = (3.0, 0.02);
+    // Lag and axial far above the flap–torsion modes.
+    let s = CoupledSectionStiffness::with_bend_twist(1e10, gj, ei, 1e3 * ei, k_bt);
+    let model = section_beam(40, l, s, mu, ip);
+    let k = assemble_stiffness_dense(&model);
+    let m = assemble_mass_dense(&model, &MassModel::default());
+    let fe = NaturalModes::dense(&k, &m, &model.nodes, |d| model.support.is_fixed(d), 4).unwrap();
+
+    let ritz = |n: usize| -> Vec<f64> {
+        let size = 2 * n;
+        let mut kr = nalgebra::DMatrix::<f64>::zeros(size, size);
+        let mut mr = nalgebra::DMatrix::<f64>::zeros(size, size);
+        let f = |i: usize| i as f64;
+        for i in 0..n {
+            for k2 in 0..n {
+                // w'' of ξ^(i+2): (i+2)(i+1) ξ^i / L²; θ' of ξ^(j+1): (j+1) ξ^j / L.
+                let wi = (f(i) + 2.0) * (f(i) + 1.0);
+                let wk = (f(k2) + 2.0) * (f(k2) + 1.0);
+                kr[(i, k2)] = ei * wi * wk / l.powi(3) / (f(i) + f(k2) + 1.0);
+                mr[(i, k2)] = mu * l / (f(i) + f(k2) + 5.0);
+                let tj = f(i) + 1.0;
+                let tl = f(k2) + 1.0;
+                kr[(n + i, n + k2)] = gj * tj * tl / l / (f(i) + f(k2) + 1.0);
+                mr[(n + i, n + k2)] = ip * l / (f(i) + f(k2) + 3.0);
+                // Coupling K ∫ w_i'' θ_j' dy.
+                let c = k_bt * wi * tl / (l * l) / (f(i) + f(k2) + 1.0);
+                kr[(i, n + k2)] = c;
+                kr[(n + k2, i)] = c;
+            }
+        }
+        let chol = nalgebra::Cholesky::new(mr).unwrap();
+        let linv = chol.l().try_inverse().unwrap();
+        let c = &linv * kr * linv.transpose();
+        let c = 0.5 * (&c + c.transpose());
+        let mut omega: Vec<f64> = c
+            .symmetric_eigenvalues()
+            .iter()
+            .map(|v| v.max(0.0).sqrt())
+            .collect();
+        omega.sort_by(f64::total_cmp);
+        omega
+    };
+    let (r7, r8) = (ritz(7), ritz(8));
+    for j in 0..3 {
+        assert!(((r7[j] - r8[j]) / r8[j]).abs() < 1e-6, "Ritz not converged: {r7:?} {r8:?}");
+        let got = fe.modes[j].omega;
+        eprintln!("mode {j}: FE {got}, Ritz {}, {:.2e}", r8[j], (got - r8[j]) / r8[j]);
+        assert!(
+            ((got - r8[j]) / r8[j]).abs() < 1e-3,
+            "mode {j}: {got} vs Ritz {}",
+            r8[j]
+        );
+    }
+    // The coupling matters: the uncoupled first flap and torsion frequencies are not these.
+    let flap = 1.875_104_068_7_f64.powi(2) * (ei / (mu * l.powi(4))).sqrt();
+    assert!((fe.modes[0].omega - flap).abs() / flap > 0.05);
+}
