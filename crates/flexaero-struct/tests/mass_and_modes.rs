@@ -682,9 +682,16 @@ fn bend_twist_coupled_cantilever_modes_match_a_rayleigh_ritz_solution() {
     };
     let (r7, r8) = (ritz(7), ritz(8));
     for j in 0..3 {
-        assert!(((r7[j] - r8[j]) / r8[j]).abs() < 1e-6, "Ritz not converged: {r7:?} {r8:?}");
+        assert!(
+            ((r7[j] - r8[j]) / r8[j]).abs() < 1e-6,
+            "Ritz not converged: {r7:?} {r8:?}"
+        );
         let got = fe.modes[j].omega;
-        eprintln!("mode {j}: FE {got}, Ritz {}, {:.2e}", r8[j], (got - r8[j]) / r8[j]);
+        eprintln!(
+            "mode {j}: FE {got}, Ritz {}, {:.2e}",
+            r8[j],
+            (got - r8[j]) / r8[j]
+        );
         assert!(
             ((got - r8[j]) / r8[j]).abs() < 1e-3,
             "mode {j}: {got} vs Ritz {}",

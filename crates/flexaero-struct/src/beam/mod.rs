@@ -7,6 +7,7 @@
 pub mod assembly;
 pub mod coupled;
 pub mod element;
+pub mod lanczos;
 pub mod mass;
 pub mod modes;
 pub mod partials;
@@ -18,6 +19,10 @@ pub use coupled::{CoupledSectionStiffness, coupled_element_stiffness_local};
 pub use element::{
     Matrix12, element_rotation, element_stiffness_global, element_stiffness_local,
     element_stiffness_local_for, element_transformation,
+};
+pub use lanczos::{
+    LanczosModes, LanczosSettings, LanczosStats, LanczosStatus, assemble_mass_sparse,
+    assemble_mass_values_into,
 };
 pub use mass::{
     MassModel, MassProperties, PointMass, assemble_mass_dense, assemble_mass_into,

@@ -5,9 +5,11 @@
 //! problem C y = μ y, C = L⁻¹ M_ff L⁻ᵀ, has μ = 1/(λ + s) and φ = L⁻ᵀ y (B. N. Parlett, *The
 //! Symmetric Eigenvalue Problem*, SIAM, 1998, §15.2; the shift-invert of Ericsson and Ruhe,
 //! Math. Comp. 35, 1980), solved by faer's self-adjoint eigendecomposition. The low modes are
-//! the large μ, which the eigensolver gets to ε relative to μ_max; with s near λ₁ that is a few
-//! ε of λ₁ — where the plain reduction L_M⁻¹ K L_M⁻ᵀ would lose ε λ_max, and a cosine-spaced
-//! spar's tiny tip elements make λ_max/λ₁ ≈ 1e10. So the solve runs twice: first with s a
+//! the large μ, which the eigensolver gets to ε relative to μ_max — where the plain reduction
+//! L_M⁻¹ K L_M⁻ᵀ would lose ε λ_max, and a cosine-spaced spar's tiny tip elements make
+//! λ_max/λ₁ ≈ 1e10. What remains is the round-off of K itself, which bounds any solver's low
+//! eigenvalues at about ε (L/h)⁴ relative on a fine mesh of a beam of length L and element
+//! length h (measured: 1.7e-8 on the sailplane spar under last-bit changes of E). So the solve runs twice: first with s a
 //! small fraction of the mean eigenvalue (tr K / tr M), then with s at the first elastic
 //! eigenvalue found. The modes come out mass-normalised (φᵀ M φ = 1) and M-orthogonal. Cost
 //! 2 (6n)³: for models of a few thousand degrees of freedom; the sparse shift-invert Lanczos of
