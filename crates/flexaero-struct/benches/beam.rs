@@ -11,47 +11,13 @@ use flexaero_struct::beam::{
 };
 use flexaero_struct::samples::cantilever_tube;
 use flexaero_struct::{
-    BeamElement, BeamModel, IsotropicMaterial, LinearBeamSolver, NodalLoads, Support, TubeSection,
-    element_stresses,
+    BeamModel, IsotropicMaterial, LinearBeamSolver, NodalLoads, TubeSection, element_stresses,
 };
 use std::hint::black_box;
 
-/// Two spars along y (1 m apart, 0.5 m bays) joined by a rung at every station, with a strut
-/// up from the middle of the first spar; clamped at the root of the first spar.
-/// 3 `bays` + 2 elements, 2 `bays` + 3 nodes.
+/// The branched frame of the sparse benchmarks ([`flexaero_struct::samples::ladder_frame`]).
 fn ladder(bays: usize) -> BeamModel {
-    let material = IsotropicMaterial::aluminium_7075();
-    let tube = |outer_radius: f64| TubeSection {
-        outer_radius,
-        wall_thickness: 0.1 * outer_radius,
-    };
-    let mut nodes = Vec::new();
-    for i in 0..=bays {
-        let y = 0.5 * i as f64;
-        nodes.push(Vec3::new(0.0, y, 0.0));
-        nodes.push(Vec3::new(1.0, y, 0.0));
-    }
-    nodes.push(Vec3::new(0.0, 0.25 * bays as f64, 1.5));
-    let element = |a: usize, b: usize, orientation: Vec3, r: f64| BeamElement {
-        nodes: [a, b],
-        section: tube(r),
-        material,
-        orientation,
-    };
-    let mut elements = Vec::new();
-    for i in 0..bays {
-        elements.push(element(2 * i, 2 * i + 2, Vec3::z(), 0.04));
-        elements.push(element(2 * i + 1, 2 * i + 3, Vec3::z(), 0.03));
-    }
-    for i in 0..=bays {
-        elements.push(element(2 * i, 2 * i + 1, Vec3::z(), 0.02));
-    }
-    elements.push(element(2 * (bays / 2), nodes.len() - 1, Vec3::x(), 0.02));
-    BeamModel {
-        nodes,
-        elements,
-        support: Support::Clamped { node: 0 },
-    }
+    flexaero_struct::samples::ladder_frame(bays)
 }
 
 fn uniform_loads(n_nodes: usize) -> NodalLoads {

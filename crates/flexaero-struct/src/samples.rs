@@ -36,3 +36,95 @@ pub fn cantilever_tube(
         support: Support::Clamped { node: 0 },
     }
 }
+
+/// A ladder frame: two aluminium tube spars along y, 1 m apart in x, in `bays` bays of 0.5 m,
+/// joined by a rung at every station, with a strut up (1.5 m) from the middle of the first
+/// spar; clamped at the root of the first spar. 3 `bays` + 1 elements, 2 `bays` + 3 nodes,
+/// closed loops: the branched, statically indeterminate frame of the sparse-solver tests and
+/// benchmarks (spar radii 40 and 30 mm, rungs and strut 20 mm, walls a tenth of the radius).
+pub fn ladder_frame(bays: usize) -> BeamModel {
+    let material = IsotropicMaterial::aluminium_7075();
+    let tube = |outer_radius: f64| TubeSection {
+        outer_radius,
+        wall_thickness: 0.1 * outer_radius,
+    };
+    let mut nodes = Vec::new();
+    for i in 0..=bays {
+        let y = 0.5 * i as f64;
+        nodes.push(Vec3::new(0.0, y, 0.0));
+        nodes.push(Vec3::new(1.0, y, 0.0));
+    }
+    nodes.push(Vec3::new(0.0, 0.25 * bays as f64, 1.5));
+    let element = |a: usize, b: usize, orientation: Vec3, r: f64| BeamElement {
+        nodes: [a, b],
+        section: tube(r),
+        material,
+        orientation,
+    };
+    let mut elements = Vec::new();
+    for i in 0..bays {
+        elements.push(element(2 * i, 2 * i + 2, Vec3::z(), 0.04));
+        elements.push(element(2 * i + 1, 2 * i + 3, Vec3::z(), 0.03));
+    }
+    for i in 0..=bays {
+        elements.push(element(2 * i, 2 * i + 1, Vec3::z(), 0.02));
+    }
+    elements.push(element(2 * (bays / 2), nodes.len() - 1, Vec3::x(), 0.02));
+    BeamModel {
+        nodes,
+        elements,
+        support: Support::Clamped { node: 0 },
+    }
+}
+
+/// A small airframe of aluminium tubes (r = 50 mm, t = 4 mm) in no special orientation: a
+/// wing along y from −4 to 4 m with 5 % dihedral (9 nodes), a fuselage along x through its
+/// middle node (node 4), a fin up from the tail and a strut from the nose to the left wing
+/// (a closed loop); each of the 13 members cut into `per_member` elements. Clamped at the
+/// wing's middle node 4 (set `support` to [`Support::Free`] for a free–free structure).
+pub fn airframe(per_member: usize) -> BeamModel {
+    let section = TubeSection {
+        outer_radius: 0.05,
+        wall_thickness: 0.004,
+    };
+    let material = IsotropicMaterial::aluminium_7075();
+    let mut nodes: Vec<Vec3> = (0..9)
+        .map(|i| {
+            let y = -4.0 + i as f64;
+            Vec3::new(0.0, y, 0.05 * y.abs())
+        })
+        .collect();
+    nodes.extend([
+        Vec3::new(-1.5, 0.0, -0.1),
+        Vec3::new(1.5, 0.0, 0.0),
+        Vec3::new(3.0, 0.0, 0.05),
+        Vec3::new(3.2, 0.0, 1.0),
+    ]);
+    let mut members: Vec<[usize; 2]> = (0..8).map(|i| [i, i + 1]).collect();
+    members.extend([[9, 4], [4, 10], [10, 11], [11, 12], [9, 2]]);
+    let mut elements = Vec::new();
+    for [a, b] in members {
+        let mut previous = a;
+        for k in 1..=per_member.max(1) {
+            let next = if k == per_member.max(1) {
+                b
+            } else {
+                let t = k as f64 / per_member as f64;
+                nodes.push(nodes[a] + t * (nodes[b] - nodes[a]));
+                nodes.len() - 1
+            };
+            elements.push(BeamElement {
+                nodes: [previous, next],
+                section,
+                material,
+                orientation: Vec3::new(0.3, 0.2, 1.0),
+            });
+            previous = next;
+        }
+    }
+    BeamModel {
+        nodes,
+        elements,
+        support: Support::Clamped { node: 4 },
+    }
+}

@@ -30,87 +30,14 @@ use flexaero_struct::samples::cantilever_tube;
 use flexaero_struct::{BeamElement, BeamModel, StructError, Support};
 use nalgebra::Matrix3;
 
-/// A free airframe of tubes (as in mass_and_modes.rs: a wing along y with dihedral, a
-/// fuselage along x through its middle node, a fin and a nose-to-wing strut closing a loop),
-/// each member cut into `per_member` elements.
+/// The shared airframe ([`flexaero_struct::samples::airframe`]).
 fn airframe(per_member: usize) -> BeamModel {
-    let mut nodes: Vec<Vec3> = (0..9)
-        .map(|i| {
-            let y = -4.0 + i as f64;
-            Vec3::new(0.0, y, 0.05 * y.abs())
-        })
-        .collect();
-    nodes.extend([
-        Vec3::new(-1.5, 0.0, -0.1),
-        Vec3::new(1.5, 0.0, 0.0),
-        Vec3::new(3.0, 0.0, 0.05),
-        Vec3::new(3.2, 0.0, 1.0),
-    ]);
-    let mut members: Vec<[usize; 2]> = (0..8).map(|i| [i, i + 1]).collect();
-    members.extend([[9, 4], [4, 10], [10, 11], [11, 12], [9, 2]]);
-    let mut elements = Vec::new();
-    for [a, b] in members {
-        let mut previous = a;
-        for k in 1..=per_member {
-            let next = if k == per_member {
-                b
-            } else {
-                let t = k as f64 / per_member as f64;
-                nodes.push(nodes[a] + t * (nodes[b] - nodes[a]));
-                nodes.len() - 1
-            };
-            elements.push(BeamElement {
-                nodes: [previous, next],
-                section: tube(),
-                material: aluminium(),
-                orientation: Vec3::new(0.3, 0.2, 1.0),
-            });
-            previous = next;
-        }
-    }
-    BeamModel {
-        nodes,
-        elements,
-        support: Support::Clamped { node: 4 },
-    }
+    flexaero_struct::samples::airframe(per_member)
 }
 
-/// Two spars along y (1 m apart, 0.5 m bays) joined by a rung at every station, with a strut
-/// up from the middle of the first spar: 2 `bays` + 3 nodes, closed loops (as the ladder of
-/// the beam benchmark).
+/// The shared ladder frame ([`flexaero_struct::samples::ladder_frame`]).
 fn ladder(bays: usize) -> BeamModel {
-    let material = aluminium();
-    let section = |outer_radius: f64| flexaero_struct::TubeSection {
-        outer_radius,
-        wall_thickness: 0.1 * outer_radius,
-    };
-    let mut nodes = Vec::new();
-    for i in 0..=bays {
-        let y = 0.5 * i as f64;
-        nodes.push(Vec3::new(0.0, y, 0.0));
-        nodes.push(Vec3::new(1.0, y, 0.0));
-    }
-    nodes.push(Vec3::new(0.0, 0.25 * bays as f64, 1.5));
-    let element = |a: usize, b: usize, orientation: Vec3, r: f64| BeamElement {
-        nodes: [a, b],
-        section: section(r),
-        material,
-        orientation,
-    };
-    let mut elements = Vec::new();
-    for i in 0..bays {
-        elements.push(element(2 * i, 2 * i + 2, Vec3::z(), 0.04));
-        elements.push(element(2 * i + 1, 2 * i + 3, Vec3::z(), 0.03));
-    }
-    for i in 0..=bays {
-        elements.push(element(2 * i, 2 * i + 1, Vec3::z(), 0.02));
-    }
-    elements.push(element(2 * (bays / 2), nodes.len() - 1, Vec3::x(), 0.02));
-    BeamModel {
-        nodes,
-        elements,
-        support: Support::Clamped { node: 0 },
-    }
+    flexaero_struct::samples::ladder_frame(bays)
 }
 
 /// Two engines (point masses with offsets and inertia tensors) and non-structural mass on the

@@ -18,38 +18,10 @@ use flexaero_struct::beam::{
 use flexaero_struct::{BeamElement, BeamModel, LinearBeamSolver, Support};
 use nalgebra::Matrix3;
 
-/// A free airframe of tubes: a wing along y (9 nodes, −4..4 m, with dihedral), a fuselage
-/// along x through its middle node, a fin up from the tail and a strut from the nose to the
-/// left wing (a closed loop), with orientation vectors in no special direction.
+/// The free airframe of the shared samples ([`flexaero_struct::samples::airframe`]): a wing
+/// with dihedral, a fuselage, a fin and a strut closing a loop, one element per member.
 fn airframe() -> BeamModel {
-    let mut nodes: Vec<Vec3> = (0..9)
-        .map(|i| {
-            let y = -4.0 + i as f64;
-            Vec3::new(0.0, y, 0.05 * y.abs())
-        })
-        .collect();
-    nodes.extend([
-        Vec3::new(-1.5, 0.0, -0.1),
-        Vec3::new(1.5, 0.0, 0.0),
-        Vec3::new(3.0, 0.0, 0.05),
-        Vec3::new(3.2, 0.0, 1.0),
-    ]);
-    let mut conn: Vec<[usize; 2]> = (0..8).map(|i| [i, i + 1]).collect();
-    conn.extend([[9, 4], [4, 10], [10, 11], [11, 12], [9, 2]]);
-    let elements = conn
-        .into_iter()
-        .map(|nodes| BeamElement {
-            nodes,
-            section: tube(),
-            material: aluminium(),
-            orientation: Vec3::new(0.3, 0.2, 1.0),
-        })
-        .collect();
-    BeamModel {
-        nodes,
-        elements,
-        support: Support::Clamped { node: 4 },
-    }
+    flexaero_struct::samples::airframe(1)
 }
 
 fn max_abs(m: &faer::Mat<f64>) -> f64 {

@@ -23,17 +23,7 @@ fn with_modes(case: &Case, settings: &[(&str, toml::Value)]) -> Case {
 }
 
 fn run(case: &Case, name: &str) -> StudyRun {
-    flexaero::registry()
-        .run(
-            case,
-            Path::new("."),
-            &RunOptions {
-                out_root: &common::scratch(name),
-                restart: false,
-                progress: &|_| {},
-            },
-        )
-        .unwrap()
+    common::run_study(case, name)
 }
 
 fn output(run: &StudyRun) -> &ModesOutput {

@@ -10,7 +10,7 @@ use std::path::Path;
 use flexaero::Case;
 use flexaero::case::StudyTable;
 use flexaero::studies::polar::{PolarOutput, PolarRecord};
-use flexaero::study::{DiskFolder, RunOptions, StudyRun};
+use flexaero::study::{DiskFolder, StudyRun};
 
 fn with_polar(case: &Case, key: &str, values: &[f64]) -> Case {
     let mut settings = toml::Table::new();
@@ -22,17 +22,7 @@ fn with_polar(case: &Case, key: &str, values: &[f64]) -> Case {
 }
 
 fn run(case: &Case, name: &str) -> StudyRun {
-    flexaero::registry()
-        .run(
-            case,
-            Path::new("."),
-            &RunOptions {
-                out_root: &common::scratch(name),
-                restart: false,
-                progress: &|_| {},
-            },
-        )
-        .unwrap()
+    common::run_study(case, name)
 }
 
 fn output(run: &StudyRun) -> &PolarOutput {

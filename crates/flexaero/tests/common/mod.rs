@@ -69,3 +69,18 @@ pub fn scratch(name: &str) -> PathBuf {
     std::fs::create_dir_all(&dir).unwrap();
     dir
 }
+
+/// Runs `case`'s study through the registry into a fresh scratch folder named `name`.
+pub fn run_study(case: &Case, name: &str) -> flexaero::study::StudyRun {
+    flexaero::registry()
+        .run(
+            case,
+            Path::new("."),
+            &flexaero::study::RunOptions {
+                out_root: &scratch(name),
+                restart: false,
+                progress: &|_| {},
+            },
+        )
+        .unwrap()
+}
