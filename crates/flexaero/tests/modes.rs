@@ -365,3 +365,49 @@ fn bad_point_masses_name_their_key() {
     let e = flexaero::registry().check(&case).unwrap_err().to_string();
     assert!(e.contains("point_mass") && e.contains("adjoint"), "{e}");
 }
+
+/// `solver = "lanczos"` (the sparse block shift-invert Lanczos) gives the dense solver's
+/// frequencies of the sailplane spar within 1e-6 relative, clamped and free (with the
+/// symmetry conditions: three rigid-body modes), and says which solver ran; "auto" solves
+/// this 150-DOF model densely. (1e-6 as the golden test: on this cosine-spaced mesh the low
+/// eigenvalues carry the round-off of K itself, ≈ ε (L/h)⁴ — measured 1.7e-8 under last-bit
+/// changes of E, and 5.6e-8 between the two solvers on the second clamped mode.)
+#[test]
+fn the_lanczos_solver_gives_the_dense_frequencies() {
+    for support in ["case", "free"] {
+        let settings = |solver: &str| {
+            vec![
+                ("n_modes", toml::Value::Integer(10)),
+                ("support", toml::Value::String(support.into())),
+                ("solver", toml::Value::String(solver.into())),
+                ("animation_frames", toml::Value::Integer(0)),
+            ]
+        };
+        let sparse = run(
+            &with_modes(&Case::default_case(), &settings("lanczos")),
+            &format!("modes-lanczos-{support}"),
+        );
+        let dense = run(
+            &with_modes(&Case::default_case(), &settings("auto")),
+            &format!("modes-auto-{support}"),
+        );
+        assert!(sparse.output.outcome().is_done());
+        let (s, d) = (
+            &output(&sparse).description.structures[0],
+            &output(&dense).description.structures[0],
+        );
+        assert_eq!((s.solver.as_str(), d.solver.as_str()), ("lanczos", "dense"));
+        for (a, b) in s.modes.iter().zip(&d.modes) {
+            assert_eq!(a.kind, b.kind);
+            if b.kind == "elastic" {
+                assert!(
+                    ((a.omega_rad_s - b.omega_rad_s) / b.omega_rad_s).abs() < 1e-6,
+                    "{support}: mode {}: {} vs {}",
+                    b.mode,
+                    a.omega_rad_s,
+                    b.omega_rad_s
+                );
+            }
+        }
+    }
+}

@@ -64,6 +64,22 @@ pub enum ModeSupport {
     Free,
 }
 
+/// Which eigen-solver the modes study uses.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum ModeSolver {
+    /// Dense up to `DENSE_LIMIT` (2 000) free degrees of freedom, block Lanczos above.
+    #[default]
+    Auto,
+    /// The dense shift-invert solution (every mode at once; O(n³)).
+    Dense,
+    /// The sparse block shift-invert Lanczos (residuals converged to 1e-10, Sturm check).
+    Lanczos,
+}
+
+/// Free degrees of freedom up to which `solver = "auto"` solves densely.
+pub const DENSE_LIMIT: usize = 2000;
+
 /// Settings of the modes study (`[study] kind = "modes"`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
@@ -75,6 +91,10 @@ pub struct ModesSettings {
     /// "case" (held as in the static study) or "free" (free–free).
     #[serde(default)]
     pub support: ModeSupport,
+    /// "auto" (dense up to 2 000 free degrees of freedom, Lanczos above), "dense" or
+    /// "lanczos".
+    #[serde(default)]
+    pub solver: ModeSolver,
     /// Frames per mode of the animated series `animation/mode-SS-NN.pvd` (one period), [0, 64];
     /// 0 writes none.
     #[serde(default = "frames")]
@@ -124,6 +144,10 @@ pub struct StructureModes {
     pub centre_of_gravity_m: [f64; 3],
     /// Inertia tensor about the centre of gravity [kg m²], rows.
     pub inertia_kg_m2: [[f64; 3]; 3],
+    /// The solver used: "dense" or "lanczos".
+    pub solver: String,
+    /// `None` when every mode converged; the sparse solver's status and residuals otherwise.
+    pub not_converged: Option<String>,
     /// The modes, rigid-body first.
     pub modes: Vec<ModeRecord>,
 }
@@ -210,8 +234,31 @@ fn structure_modes<E: BeamElementKind>(
         surface: surface.into(),
         source,
     };
-    let modes = NaturalModes::dense(&k, &m, &beam.nodes, is_fixed, settings.n_modes)
-        .map_err(structure_error)?;
+    let lanczos = match settings.solver {
+        ModeSolver::Lanczos => true,
+        ModeSolver::Dense => false,
+        ModeSolver::Auto => n_free > DENSE_LIMIT,
+    };
+    let (modes, status) = if lanczos {
+        let run = NaturalModes::sparse(beam, masses, is_fixed, settings.n_modes)
+            .map_err(structure_error)?;
+        let status = (!run.is_converged()).then(|| {
+            format!(
+                "{:?}; residuals {:?}",
+                run.status,
+                run.stats
+                    .residuals
+                    .iter()
+                    .map(|r| format!("{r:.1e}"))
+                    .collect::<Vec<_>>()
+            )
+        });
+        (run.modes, status)
+    } else {
+        let modes = NaturalModes::dense(&k, &m, &beam.nodes, is_fixed, settings.n_modes)
+            .map_err(structure_error)?;
+        (modes, None)
+    };
     let props = MassProperties::from_mass_matrix(&m, &beam.nodes);
     let v3 = |v: &Vec3| [v.x, v.y, v.z];
     let records = modes
@@ -241,6 +288,8 @@ fn structure_modes<E: BeamElementKind>(
         mass_kg: props.mass,
         centre_of_gravity_m: v3(&props.centre_of_gravity),
         inertia_kg_m2: [0, 1, 2].map(|r| [0, 1, 2].map(|c| inertia[(r, c)])),
+        solver: if lanczos { "lanczos" } else { "dense" }.into(),
+        not_converged: status,
         modes: records,
     })
 }
@@ -383,7 +432,23 @@ impl ModesOutput {
 
 impl StudyOutput for ModesOutput {
     fn outcome(&self) -> Outcome {
-        Outcome::Done
+        let failed: Vec<String> = self
+            .description
+            .structures
+            .iter()
+            .filter_map(|s| {
+                s.not_converged
+                    .as_ref()
+                    .map(|why| format!("{}: the Lanczos solution ended {why}", s.surface))
+            })
+            .collect();
+        if failed.is_empty() {
+            Outcome::Done
+        } else {
+            Outcome::NotConverged {
+                reason: failed.join("; "),
+            }
+        }
     }
 
     fn scalars(&self) -> Vec<Scalar> {
