@@ -40,15 +40,25 @@ pub fn assemble_stiffness_into<E: BeamElementKind>(
             debug_assert!(false, "element {e} is degenerate: validate the model first");
             continue;
         };
-        let nodes = model.elements[e].nodes();
-        for (a, &na) in nodes.iter().enumerate() {
-            for (b, &nb) in nodes.iter().enumerate() {
-                for i in 0..6 {
-                    for j in 0..6 {
-                        let v = ke[(6 * a + i, 6 * b + j)];
-                        if v != 0.0 {
-                            add(6 * na + i, 6 * nb + j, v);
-                        }
+        scatter_element(&ke, model.elements[e].nodes(), &mut add);
+    }
+}
+
+/// Calls `add(row, col, value)` for every non-zero entry of the 12 × 12 global-frame matrix
+/// `me` of an element between `nodes` (the scatter of the direct stiffness method, shared by
+/// the stiffness and the mass assembly).
+pub(crate) fn scatter_element(
+    me: &Matrix12,
+    nodes: [usize; 2],
+    add: &mut impl FnMut(usize, usize, f64),
+) {
+    for (a, &na) in nodes.iter().enumerate() {
+        for (b, &nb) in nodes.iter().enumerate() {
+            for i in 0..6 {
+                for j in 0..6 {
+                    let v = me[(6 * a + i, 6 * b + j)];
+                    if v != 0.0 {
+                        add(6 * na + i, 6 * nb + j, v);
                     }
                 }
             }

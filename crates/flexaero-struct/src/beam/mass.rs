@@ -306,19 +306,7 @@ pub fn assemble_mass_into<E: BeamElementKind>(
             debug_assert!(false, "element {e} is degenerate: validate the model first");
             continue;
         };
-        let nodes = model.elements[e].nodes();
-        for (a, &na) in nodes.iter().enumerate() {
-            for (b, &nb) in nodes.iter().enumerate() {
-                for i in 0..6 {
-                    for j in 0..6 {
-                        let v = me[(6 * a + i, 6 * b + j)];
-                        if v != 0.0 {
-                            add(6 * na + i, 6 * nb + j, v);
-                        }
-                    }
-                }
-            }
-        }
+        super::assembly::scatter_element(&me, model.elements[e].nodes(), &mut add);
     }
     for p in &masses.point_masses {
         let mp = p.node_matrix();
