@@ -63,6 +63,7 @@ fn case() -> (CoupledResidual, DesignInputs) {
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     };
     let mut r = CoupledResidual::new(
         &mesh,

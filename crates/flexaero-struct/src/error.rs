@@ -45,7 +45,9 @@ pub enum StructError {
     },
     /// A node that no chain of elements joins to the supported node: the stiffness matrix
     /// would be singular.
-    #[error("node {node} is not connected through elements to the supported node {support_node}")]
+    #[error(
+        "node {node} is not connected through elements or joints to the supported node {support_node}"
+    )]
     Disconnected {
         /// The first unconnected node found.
         node: usize,
@@ -107,6 +109,16 @@ pub enum StructError {
     SingularMass {
         /// The global degree of freedom.
         dof: usize,
+    },
+    /// A joint between two nodes that cannot be formed (nodes out of range or the same, a
+    /// negative or non-finite spring, a node dependent in two rigid joints, a cycle of rigid
+    /// joints, a support on a dependent node).
+    #[error("joint {joint} {reason}")]
+    Joint {
+        /// The joint index in the model.
+        joint: usize,
+        /// What is wrong, in words.
+        reason: String,
     },
     /// The symmetric eigensolver did not converge.
     #[error("the eigendecomposition of the {size} x {size} reduced problem did not converge")]

@@ -36,9 +36,9 @@ pub mod state;
 mod test_rng;
 
 pub use beam::{
-    BeamElement, BeamElementKind, BeamModel, CoupledSectionStiffness, ElementSection,
-    ElementStress, LinearBeamSolver, MassModel, MassProperties, ModeKind, NaturalMode,
-    NaturalModes, PointMass, SectionBeamElement, Support, element_stiffness_local,
+    BeamElement, BeamElementKind, BeamModel, CoupledSectionStiffness, DofMap, ElementSection,
+    ElementStress, Joint, JointKind, LinearBeamSolver, MassModel, MassProperties, ModeKind,
+    NaturalMode, NaturalModes, PointMass, SectionBeamElement, Support, element_stiffness_local,
     element_stresses, failure_values, ks_failure, thickness_radius_margins,
 };
 pub use error::StructError;

@@ -34,6 +34,7 @@ pub fn cantilever_tube(
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 
@@ -74,6 +75,7 @@ pub fn ladder_frame(bays: usize) -> BeamModel {
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 
@@ -126,5 +128,82 @@ pub fn airframe(per_member: usize) -> BeamModel {
         nodes,
         elements,
         support: Support::Clamped { node: 4 },
+        joints: Vec::new(),
+    }
+}
+
+/// A wing–fuselage–tail airframe of separate component beams joined by joints with offsets,
+/// the structure of a vehicle model: a fuselage tube (r = 150 mm) along x from 0 to 10 m; a
+/// wing spar (r = 80 mm) along y from −5 to 5 m at x = 4.2, z = 0.4, its centre node joined
+/// rigidly to the fuselage node at x = 4 (offset (0.2, 0, 0.4) m); a horizontal-tail spar
+/// (r = 40 mm) from y = −1.5 to 1.5 m at x = 9.8, z = 0.2, its centre joined elastically to
+/// the fuselage's last node (springs 10⁸ N/m, 10⁷ N m/rad); a fin spar (r = 50 mm) from
+/// (9.6, 0, 0.3) up to (10.2, 0, 2.3), its root joined rigidly to the fuselage's last node.
+/// Aluminium tubes, walls of a tenth of the radius (4 mm for the fuselage); every member cut
+/// into `per_member` elements; clamped at the fuselage node under the wing.
+pub fn joined_airframe(per_member: usize) -> BeamModel {
+    use crate::{Joint, JointKind};
+    let material = IsotropicMaterial::aluminium_7075();
+    let tube = |outer_radius: f64, wall_thickness: f64| TubeSection {
+        outer_radius,
+        wall_thickness,
+    };
+    let mut nodes = Vec::new();
+    let mut elements = Vec::new();
+    let per = per_member.max(1);
+    // One straight component from `a` to `b` in `members` members: its node indices.
+    let mut component = |a: Vec3, b: Vec3, members: usize, section: TubeSection| {
+        let n = members * per;
+        let first = nodes.len();
+        nodes.extend((0..=n).map(|i| a + (b - a) * (i as f64 / n as f64)));
+        elements.extend((0..n).map(|i| BeamElement {
+            nodes: [first + i, first + i + 1],
+            section,
+            material,
+            orientation: Vec3::new(0.3, 0.2, 1.0),
+        }));
+        (first, first + n)
+    };
+    let fuselage = component(
+        Vec3::zeros(),
+        Vec3::new(10.0, 0.0, 0.0),
+        5,
+        tube(0.15, 0.004),
+    );
+    let wing = component(
+        Vec3::new(4.2, -5.0, 0.4),
+        Vec3::new(4.2, 5.0, 0.4),
+        10,
+        tube(0.08, 0.008),
+    );
+    let tail = component(
+        Vec3::new(9.8, -1.5, 0.2),
+        Vec3::new(9.8, 1.5, 0.2),
+        4,
+        tube(0.04, 0.004),
+    );
+    let fin = component(
+        Vec3::new(9.6, 0.0, 0.3),
+        Vec3::new(10.2, 0.0, 2.3),
+        3,
+        tube(0.05, 0.005),
+    );
+    let centre = |(first, last): (usize, usize)| (first + last) / 2;
+    let under_wing = fuselage.0 + 2 * per;
+    BeamModel {
+        nodes,
+        elements,
+        support: Support::Clamped { node: under_wing },
+        joints: vec![
+            Joint::rigid(under_wing, centre(wing)),
+            Joint {
+                nodes: [fuselage.1, centre(tail)],
+                kind: JointKind::Elastic {
+                    translational: Vec3::new(1e8, 1e8, 1e8),
+                    rotational: Vec3::new(1e7, 1e7, 1e7),
+                },
+            },
+            Joint::rigid(fuselage.1, fin.0),
+        ],
     }
 }

@@ -40,6 +40,7 @@ fn airframe(support: Support) -> BeamModel {
         nodes,
         elements,
         support,
+        joints: Vec::new(),
     }
 }
 

@@ -389,6 +389,7 @@ fn lattice(side: usize) -> BeamModel {
         nodes,
         elements,
         support: Support::Free,
+        joints: Vec::new(),
     }
 }
 

@@ -121,6 +121,7 @@ fn mass_properties_of_a_straight_tube_are_the_closed_form() {
                 })
                 .collect(),
             support: Support::Clamped { node: 0 },
+            joints: Vec::new(),
         };
         let p = MassProperties::of(&model, &MassModel::default());
         let rho = aluminium().density;
@@ -281,6 +282,7 @@ fn tube_cantilever(n: usize, l: f64) -> BeamModel {
             })
             .collect(),
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 
@@ -342,6 +344,7 @@ fn section_beam(
             })
             .collect(),
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 

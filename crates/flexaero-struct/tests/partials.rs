@@ -69,6 +69,7 @@ fn model() -> BeamModel {
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 

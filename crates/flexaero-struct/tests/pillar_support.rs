@@ -35,6 +35,7 @@ fn half_wing() -> BeamModel {
             root: 0,
             pillar: PILLAR,
         },
+        joints: Vec::new(),
     }
 }
 

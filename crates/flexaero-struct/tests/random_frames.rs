@@ -51,6 +51,7 @@ fn frame() -> impl Strategy<Value = BeamModel> {
                 nodes,
                 elements,
                 support: Support::Clamped { node: clamp },
+                joints: Vec::new(),
             }
         })
 }

@@ -42,6 +42,21 @@ pub fn assemble_stiffness_into<E: BeamElementKind>(
         };
         scatter_element(&ke, model.elements[e].nodes(), &mut add);
     }
+    for (joint, kj) in elastic_joints(model) {
+        scatter_element(&kj, joint.nodes, &mut add);
+    }
+}
+
+/// The elastic joints of `model` with their 12 × 12 global stiffness
+/// ([`super::Joint::elastic_matrix`]), in joint order.
+fn elastic_joints<E: BeamElementKind>(
+    model: &BeamModel<E>,
+) -> impl Iterator<Item = (&super::Joint, Matrix12)> {
+    model.joints.iter().filter_map(|j| {
+        let [a, b] = j.nodes;
+        j.elastic_matrix(model.nodes[a], model.nodes[b])
+            .map(|k| (j, k))
+    })
 }
 
 /// Calls `add(row, col, value)` for every non-zero entry of the 12 × 12 global-frame matrix
@@ -121,8 +136,12 @@ pub fn assemble_stiffness_dense<E: BeamElementKind>(model: &BeamModel<E>) -> Mat
 pub fn stiffness_pattern<E: BeamElementKind>(model: &BeamModel<E>) -> SymbolicSparseColMat<usize> {
     let n_nodes = model.nodes.len();
     let mut neighbours: Vec<Vec<usize>> = (0..n_nodes).map(|i| vec![i]).collect();
-    for el in &model.elements {
-        let [a, b] = el.nodes();
+    let elastic = model
+        .joints
+        .iter()
+        .filter(|j| j.kind != super::JointKind::Rigid)
+        .map(|j| j.nodes);
+    for [a, b] in model.elements.iter().map(|el| el.nodes()).chain(elastic) {
         neighbours[a].push(b);
         neighbours[b].push(a);
     }
@@ -160,10 +179,9 @@ pub fn assemble_stiffness_values_into<E: BeamElementKind>(
     );
     let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
     values.fill(0.0);
-    for e in 0..model.elements.len() {
-        let nodes = model.elements[e].nodes();
-        // Every column of a node holds the same rows: the offset of each end's row block in
-        // the columns of each end, [column end][row end].
+    // Every column of a node holds the same rows: the offset of each end's row block in the
+    // columns of each end, [column end][row end].
+    let offsets_of = |nodes: [usize; 2]| {
         let mut offsets = [[0usize; 2]; 2];
         for (b, &nb) in nodes.iter().enumerate() {
             let rows = &row_idx[col_ptr[6 * nb]..col_ptr[6 * nb + 1]];
@@ -176,6 +194,11 @@ pub fn assemble_stiffness_values_into<E: BeamElementKind>(
                 offsets[b][a] = offset;
             }
         }
+        offsets
+    };
+    for e in 0..model.elements.len() {
+        let nodes = model.elements[e].nodes();
+        let offsets = offsets_of(nodes);
         let found = element_blocks(model, e, |bi, bj, block| {
             let (a, b) = (bi / 2, bj / 2);
             let (i0, j0) = (3 * (bi % 2), 3 * (bj % 2));
@@ -193,6 +216,20 @@ pub fn assemble_stiffness_values_into<E: BeamElementKind>(
             found.is_some(),
             "element {e} is degenerate: validate the model first"
         );
+    }
+    for (joint, kj) in elastic_joints(model) {
+        let offsets = offsets_of(joint.nodes);
+        for (b, &nb) in joint.nodes.iter().enumerate() {
+            for j in 0..6 {
+                let column = col_ptr[6 * nb + j];
+                for a in 0..2 {
+                    let start = column + offsets[b][a];
+                    for (i, v) in values[start..start + 6].iter_mut().enumerate() {
+                        *v += kj[(6 * a + i, 6 * b + j)];
+                    }
+                }
+            }
+        }
     }
 }
 

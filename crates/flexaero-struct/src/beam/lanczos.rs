@@ -106,7 +106,7 @@ use super::modes::{INITIAL_SHIFT_RATIO, centroid, free_rigid_body_modes};
 use super::solve::{
     FACTOR_LAYOUT, elimination_order, factor_diagonal, factor_numeric, factor_side, reduced_pattern,
 };
-use super::{BeamElementKind, BeamModel, MassModel, ModeKind, NaturalMode, NaturalModes};
+use super::{BeamElementKind, BeamModel, DofMap, MassModel, ModeKind, NaturalMode, NaturalModes};
 use crate::{NodalDisplacements, StructError};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::matmul::matmul;
@@ -364,8 +364,11 @@ impl NaturalModes {
         model.validate()?;
         masses.validate(model.nodes.len(), model.elements.len())?;
         let n_rigid = free_rigid_body_modes(&model.nodes, &is_fixed);
+        let map = DofMap::new(&model.nodes, &model.joints)?;
         let n_dof = 6 * model.nodes.len();
-        let n_free = (0..n_dof).filter(|&d| !is_fixed(d)).count();
+        let n_free = (0..n_dof)
+            .filter(|&d| !is_fixed(d) && !map.is_dependent(d))
+            .count();
         if n_modes == 0 || n_modes > n_free {
             return Err(StructError::OutOfRange {
                 name: "number of modes",
@@ -376,7 +379,7 @@ impl NaturalModes {
         }
         let n_elastic = n_modes.saturating_sub(n_rigid);
         settings.validate(n_elastic)?;
-        let pencil = ReducedPencil::new(model, masses, &is_fixed);
+        let pencil = ReducedPencil::new(model, masses, &is_fixed, map);
         pencil.check_mass()?;
         let rigid = RigidModes::new(&pencil, &model.nodes, &is_fixed, n_rigid);
         let mut solution = if n_elastic == 0 {
@@ -418,6 +421,8 @@ struct ReducedPencil {
     /// The global DOF of each reduced one, in elimination order.
     free: Vec<usize>,
     n_dof: usize,
+    /// The rigid joints, q = T q_i: the reduced matrices are Tᵀ K T and Tᵀ M T.
+    map: DofMap,
     /// The pattern of the reduced matrices (elimination order, the triangle `side`).
     pattern: SymbolicSparseColMat<usize>,
     side: Side,
@@ -495,6 +500,7 @@ impl ReducedPencil {
         model: &BeamModel<E>,
         masses: &MassModel,
         is_fixed: &impl Fn(usize) -> bool,
+        map: DofMap,
     ) -> Self {
         let n_nodes = model.nodes.len();
         let full = stiffness_pattern(model);
@@ -502,12 +508,12 @@ impl ReducedPencil {
         super::assembly::assemble_stiffness_values_into(model, full.as_ref(), &mut k_full);
         let mut m_full = vec![0.0; full.row_idx().len()];
         assemble_mass_values_into(model, masses, full.as_ref(), &mut m_full);
-        let free = elimination_order(full.as_ref(), n_nodes, is_fixed);
+        let free = elimination_order(full.as_ref(), n_nodes, is_fixed, &map);
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: FACTOR_LAYOUT,
             ..Default::default()
         };
-        let (mut pattern, mut source) = reduced_pattern(full.as_ref(), &free, Side::Upper);
+        let (mut pattern, mut source) = reduced_pattern(full.as_ref(), &free, Side::Upper, &map);
         let symbolic = factorize_symbolic_cholesky(
             pattern.as_ref(),
             Side::Upper,
@@ -517,10 +523,10 @@ impl ReducedPencil {
         .expect("symbolic Cholesky of the beam stiffness (out of memory or index overflow)");
         let side = factor_side(&symbolic);
         if side == Side::Lower {
-            (pattern, source) = reduced_pattern(full.as_ref(), &free, Side::Lower);
+            (pattern, source) = reduced_pattern(full.as_ref(), &free, Side::Lower, &map);
         }
-        let k: Vec<f64> = source.iter().map(|&p| k_full[p]).collect();
-        let m: Vec<f64> = source.iter().map(|&p| m_full[p]).collect();
+        let k = source.gathered(&k_full);
+        let m = source.gathered(&m_full);
         Self {
             k_full: FullSymmetric::from_triangle(pattern.as_ref(), &k),
             m_full: FullSymmetric::from_triangle(pattern.as_ref(), &m),
@@ -528,6 +534,7 @@ impl ReducedPencil {
             m,
             free,
             n_dof: 6 * n_nodes,
+            map,
             pattern,
             side,
             symbolic,
@@ -631,6 +638,9 @@ impl ReducedPencil {
         let mut u = vec![0.0; self.n_dof];
         for (&dof, &v) in self.free.iter().zip(phi) {
             u[dof] = v;
+        }
+        if !self.map.is_identity() {
+            u = self.map.expand_values(|m| u[m]);
         }
         NaturalMode {
             kind,
@@ -1281,7 +1291,12 @@ mod tests {
     fn reduced_matrices_are_the_dense_ones_at_the_free_dofs() {
         let model = tube(9);
         let masses = masses(&model);
-        let pencil = ReducedPencil::new(&model, &masses, &|d| model.support.is_fixed(d));
+        let pencil = ReducedPencil::new(
+            &model,
+            &masses,
+            &|d| model.support.is_fixed(d),
+            DofMap::new(&model.nodes, &model.joints).unwrap(),
+        );
         let (k, m) = (
             assemble_stiffness_dense(&model),
             assemble_mass_dense(&model, &masses),
@@ -1311,7 +1326,12 @@ mod tests {
         let masses = masses(&model);
         let held = |d: usize| model.support.is_fixed(d);
         for (fixed, n_rigid) in [(&held as &dyn Fn(usize) -> bool, 0), (&|_| false, 6)] {
-            let pencil = ReducedPencil::new(&model, &masses, &fixed);
+            let pencil = ReducedPencil::new(
+                &model,
+                &masses,
+                &fixed,
+                DofMap::new(&model.nodes, &[]).unwrap(),
+            );
             let (k, m) = (
                 assemble_stiffness_dense(&model),
                 assemble_mass_dense(&model, &masses),

@@ -7,6 +7,7 @@
 pub mod assembly;
 pub mod coupled;
 pub mod element;
+pub mod joints;
 pub mod lanczos;
 pub mod mass;
 pub mod modes;
@@ -20,6 +21,7 @@ pub use element::{
     Matrix12, element_rotation, element_stiffness_global, element_stiffness_local,
     element_stiffness_local_for, element_transformation,
 };
+pub use joints::{DofMap, Joint, JointKind};
 pub use lanczos::{
     LanczosModes, LanczosSettings, LanczosStats, LanczosStatus, assemble_mass_sparse,
     assemble_mass_values_into,
@@ -314,6 +316,9 @@ pub struct BeamModel<E = BeamElement> {
     pub elements: Vec<E>,
     /// The support.
     pub support: Support,
+    /// Joints between nodes that no element joins directly: rigid connections with an offset
+    /// (eliminated) and elastic ones ([`joints`]); empty for a single beam.
+    pub joints: Vec<Joint>,
 }
 
 impl BeamModel<BeamElement> {
@@ -323,6 +328,7 @@ impl BeamModel<BeamElement> {
             nodes: self.nodes.clone(),
             elements: self.elements.iter().map(|&e| e.into()).collect(),
             support: self.support,
+            joints: self.joints.clone(),
         }
     }
 }
@@ -330,9 +336,10 @@ impl BeamModel<BeamElement> {
 impl<E: BeamElementKind> BeamModel<E> {
     /// Checks the model: finite node coordinates; element node indices in range and distinct;
     /// element length > 0 and orientation not parallel to the axis; valid section and material
-    /// per element; support node in range; every node connected through elements to the
-    /// support node (to node 0 when free; otherwise K would be singular, or a free structure
-    /// would have more than six rigid-body modes).
+    /// per element; support node in range; valid joints ([`Joint`]), no support on the
+    /// dependent node of a rigid joint; every node connected through elements and joints to
+    /// the support node (to node 0 when free; otherwise K would be singular, or a free
+    /// structure would have more than six rigid-body modes).
     pub fn validate(&self) -> Result<(), StructError> {
         let n = self.nodes.len();
         if n == 0 {
@@ -409,6 +416,22 @@ impl<E: BeamElementKind> BeamModel<E> {
                 });
             }
         }
+        for (j, joint) in self.joints.iter().enumerate() {
+            joint.validate(j, n)?;
+            if joint.kind == JointKind::Rigid
+                && self.support.restrained_nodes().contains(&joint.nodes[1])
+            {
+                return Err(StructError::Joint {
+                    joint: j,
+                    reason: format!(
+                        "makes the supported node {} dependent; support its independent node \
+                         {} instead",
+                        joint.nodes[1], joint.nodes[0]
+                    ),
+                });
+            }
+        }
+        DofMap::new(&self.nodes, &self.joints)?;
         // A free structure must be connected too (else it has more than six rigid modes).
         let support_node = self.support.node().unwrap_or(0);
         if let Some(node) = self.first_unconnected_node(support_node) {
@@ -417,7 +440,7 @@ impl<E: BeamElementKind> BeamModel<E> {
         Ok(())
     }
 
-    /// The first node not reachable from `start` through elements (union–find).
+    /// The first node not reachable from `start` through elements and joints (union–find).
     fn first_unconnected_node(&self, start: usize) -> Option<usize> {
         let n = self.nodes.len();
         let mut parent: Vec<usize> = (0..n).collect();
@@ -428,8 +451,8 @@ impl<E: BeamElementKind> BeamModel<E> {
             }
             i
         }
-        for el in &self.elements {
-            let nodes = el.nodes();
+        let pairs = self.elements.iter().map(|el| el.nodes());
+        for nodes in pairs.chain(self.joints.iter().map(|j| j.nodes)) {
             let (a, b) = (find(&mut parent, nodes[0]), find(&mut parent, nodes[1]));
             if a != b {
                 parent[a] = b;

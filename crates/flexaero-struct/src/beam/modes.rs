@@ -90,6 +90,21 @@ impl NaturalModes {
         is_fixed: impl Fn(usize) -> bool,
         n_modes: usize,
     ) -> Result<Self, StructError> {
+        let map = super::DofMap::new(nodes, &[])?;
+        Self::dense_joined(k, m, nodes, &map, is_fixed, n_modes)
+    }
+
+    /// [`NaturalModes::dense`] of a structure with rigid joints, `map` (q = T q_i, e.g.
+    /// `DofMap::new(&model.nodes, &model.joints)`): the pencil Tᵀ K T, Tᵀ M T on the free
+    /// independent DOFs, the shapes expanded to every node, T φ_i.
+    pub fn dense_joined(
+        k: &Mat<f64>,
+        m: &Mat<f64>,
+        nodes: &[Vec3],
+        map: &super::DofMap,
+        is_fixed: impl Fn(usize) -> bool,
+        n_modes: usize,
+    ) -> Result<Self, StructError> {
         let n = k.nrows();
         if nodes.len() * 6 != n || m.nrows() != n {
             return Err(StructError::LengthMismatch {
@@ -99,7 +114,9 @@ impl NaturalModes {
             });
         }
         let n_rigid = free_rigid_body_modes(nodes, &is_fixed);
-        let free: Vec<usize> = (0..n).filter(|&d| !is_fixed(d)).collect();
+        let free: Vec<usize> = (0..n)
+            .filter(|&d| !is_fixed(d) && !map.is_dependent(d))
+            .collect();
         let nf = free.len();
         if n_modes == 0 || n_modes > nf {
             return Err(StructError::OutOfRange {
@@ -109,7 +126,34 @@ impl NaturalModes {
                 element: None,
             });
         }
-        let reduced = |a: &Mat<f64>| Mat::<f64>::from_fn(nf, nf, |i, j| a[(free[i], free[j])]);
+        let position = super::solve::positions(&free, n);
+        let reduced = |a: &Mat<f64>| {
+            if map.is_identity() {
+                return Mat::<f64>::from_fn(nf, nf, |i, j| a[(free[i], free[j])]);
+            }
+            // Tᵀ A T: first A T (columns gathered), then Tᵀ (A T) (rows gathered).
+            let mut at = Mat::<f64>::zeros(n, nf);
+            for j in 0..n {
+                for &(mj, c) in map.expand(j) {
+                    if position[mj] != usize::MAX {
+                        for i in 0..n {
+                            at[(i, position[mj])] += c * a[(i, j)];
+                        }
+                    }
+                }
+            }
+            let mut tat = Mat::<f64>::zeros(nf, nf);
+            for i in 0..n {
+                for &(mi, c) in map.expand(i) {
+                    if position[mi] != usize::MAX {
+                        for j in 0..nf {
+                            tat[(position[mi], j)] += c * at[(i, j)];
+                        }
+                    }
+                }
+            }
+            tat
+        };
         let kf = reduced(k);
         let mf = reduced(m);
         // M_ff must be positive definite (every free DOF has inertia): checked by its factor.
@@ -142,6 +186,9 @@ impl NaturalModes {
                 let mut u = vec![0.0; n];
                 for (ii, &dof) in free.iter().enumerate() {
                     u[dof] = phi[ii];
+                }
+                if !map.is_identity() {
+                    u = map.expand_values(|m| u[m]);
                 }
                 NaturalMode {
                     kind: if rigid {

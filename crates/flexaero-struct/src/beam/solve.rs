@@ -35,7 +35,7 @@
 //! build in ≈ 10 ms, refactor in ≈ 2.7–3.4 ms and solve in ≈ 0.24 ms.
 
 use super::assembly::{assemble_stiffness_values_into, stiffness_pattern};
-use super::{BeamElementKind, BeamModel, Support};
+use super::{BeamElementKind, BeamModel, DofMap, JointKind, Support};
 use crate::{NodalDisplacements, NodalLoads, StructError};
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::LltError;
@@ -64,8 +64,14 @@ pub struct LinearBeamSolver {
     support: Support,
     /// The node pair of every element: the topology [`LinearBeamSolver::refactor`] requires.
     element_nodes: Vec<[usize; 2]>,
+    /// The node pair of every joint and whether it is rigid: topology too.
+    joint_nodes: Vec<([usize; 2], bool)>,
     /// The global DOF of each reduced (free) DOF, in elimination order.
     free: Vec<usize>,
+    /// The reduced index of each global DOF (`usize::MAX` for a fixed or dependent one).
+    position: Vec<usize>,
+    /// The rigid joints as q = T q_i ([`DofMap`]); the identity without rigid joints.
+    map: DofMap,
     /// The pattern of the assembled global stiffness (6n × 6n, both triangles, no support
     /// applied) and its values.
     k_pattern: SymbolicSparseColMat<usize>,
@@ -74,8 +80,8 @@ pub struct LinearBeamSolver {
     /// factorisation reads) and its values.
     k_ff_pattern: SymbolicSparseColMat<usize>,
     k_ff_values: Vec<f64>,
-    /// For each stored entry of K_ff, the index of the same entry in `k_values`.
-    k_ff_source: Vec<usize>,
+    /// For each stored entry of K_ff, where its value comes from in `k_values`.
+    k_ff_source: ReducedSource,
     /// The ordering and the pattern of the factor, shared by clones and kept by `refactor`.
     symbolic: Arc<SymbolicCholesky<usize>>,
     /// The numeric values of L on `symbolic`.
@@ -119,7 +125,13 @@ impl LinearBeamSolver {
         let pattern = stiffness_pattern(model);
         let mut k_values = vec![0.0; pattern.row_idx().len()];
         assemble_stiffness_values_into(model, pattern.as_ref(), &mut k_values);
-        let free = elimination_order(pattern.as_ref(), n_nodes, |dof| model.support.is_fixed(dof));
+        let map = DofMap::new(&model.nodes, &model.joints)?;
+        let free = elimination_order(
+            pattern.as_ref(),
+            n_nodes,
+            |dof| model.support.is_fixed(dof),
+            &map,
+        );
         let params = CholeskySymbolicParams {
             supernodal_flop_ratio_threshold: layout,
             ..Default::default()
@@ -127,7 +139,7 @@ impl LinearBeamSolver {
         // The upper triangle's pattern decides the layout; the factorisation then reads the
         // triangle that layout works on, so that faer copies nothing.
         let (mut k_ff_pattern, mut k_ff_source) =
-            reduced_pattern(pattern.as_ref(), &free, Side::Upper);
+            reduced_pattern(pattern.as_ref(), &free, Side::Upper, &map);
         let symbolic = factorize_symbolic_cholesky(
             k_ff_pattern.as_ref(),
             Side::Upper,
@@ -136,9 +148,10 @@ impl LinearBeamSolver {
         )
         .expect("symbolic Cholesky of the beam stiffness (out of memory or index overflow)");
         if factor_side(&symbolic) == Side::Lower {
-            (k_ff_pattern, k_ff_source) = reduced_pattern(pattern.as_ref(), &free, Side::Lower);
+            (k_ff_pattern, k_ff_source) =
+                reduced_pattern(pattern.as_ref(), &free, Side::Lower, &map);
         }
-        let k_ff_values: Vec<f64> = k_ff_source.iter().map(|&p| k_values[p]).collect();
+        let k_ff_values = k_ff_source.gathered(&k_values);
         let mut l_values = vec![0.0; symbolic.len_val()];
         factor_numeric(
             &symbolic,
@@ -155,7 +168,10 @@ impl LinearBeamSolver {
             n_nodes,
             support: model.support,
             element_nodes: model.elements.iter().map(|e| e.nodes()).collect(),
+            joint_nodes: joint_topology(model),
+            position: positions(&free, 6 * n_nodes),
             free,
+            map,
             k_pattern: pattern,
             k_values,
             k_ff_pattern,
@@ -184,11 +200,19 @@ impl LinearBeamSolver {
     ) -> Result<(), StructError> {
         model.validate()?;
         self.check_topology(model)?;
+        if !self.map.is_identity() {
+            // The offsets of the rigid joints follow the nodes: the same pattern, new weights.
+            let map = DofMap::new(&model.nodes, &model.joints)?;
+            let side = factor_side(&self.symbolic);
+            let (pattern, source) =
+                reduced_pattern(self.k_pattern.as_ref(), &self.free, side, &map);
+            debug_assert_eq!(pattern.row_idx(), self.k_ff_pattern.row_idx());
+            self.map = map;
+            self.k_ff_source = source;
+        }
         let [k_values, k_ff_values, l_values] = &mut self.spare;
         assemble_stiffness_values_into(model, self.k_pattern.as_ref(), k_values);
-        for (v, &p) in k_ff_values.iter_mut().zip(&self.k_ff_source) {
-            *v = k_values[p];
-        }
+        self.k_ff_source.gather(k_values, k_ff_values);
         factor_numeric(
             &self.symbolic,
             SparseColMatRef::new(self.k_ff_pattern.as_ref(), k_ff_values),
@@ -241,6 +265,15 @@ impl LinearBeamSolver {
                 Some(e),
             );
         }
+        let joints = joint_topology(model);
+        if joints != self.joint_nodes {
+            return changed(
+                "joints",
+                format!("{:?}", self.joint_nodes),
+                format!("{joints:?}"),
+                None,
+            );
+        }
         if model.support != self.support {
             return changed(
                 "support",
@@ -266,15 +299,9 @@ impl LinearBeamSolver {
         self.check_loads(loads)?;
         let nf = self.free.len();
         let mut rhs = Mat::<f64>::zeros(nf, 1);
-        for (ii, &dof) in self.free.iter().enumerate() {
-            rhs[(ii, 0)] = load_component(loads, dof);
-        }
+        self.gather_loads(loads, rhs.col_mut(0));
         self.solve_reduced_in_place(rhs.as_mut());
-        let mut u = vec![0.0; 6 * self.n_nodes];
-        for (ii, &dof) in self.free.iter().enumerate() {
-            u[dof] = rhs[(ii, 0)];
-        }
-        Ok(NodalDisplacements::from_vector(&u))
+        Ok(self.scatter_displacements(rhs.col(0)))
     }
 
     /// Solves several load cases at once (one triangular solve pair over all right-hand sides).
@@ -285,20 +312,49 @@ impl LinearBeamSolver {
         let nf = self.free.len();
         let mut rhs = Mat::<f64>::zeros(nf, cases.len());
         for (c, loads) in cases.iter().enumerate() {
-            for (ii, &dof) in self.free.iter().enumerate() {
-                rhs[(ii, c)] = load_component(loads, dof);
-            }
+            self.gather_loads(loads, rhs.col_mut(c));
         }
         self.solve_reduced_in_place(rhs.as_mut());
         Ok((0..cases.len())
-            .map(|c| {
-                let mut u = vec![0.0; 6 * self.n_nodes];
-                for (ii, &dof) in self.free.iter().enumerate() {
-                    u[dof] = rhs[(ii, c)];
-                }
-                NodalDisplacements::from_vector(&u)
-            })
+            .map(|c| self.scatter_displacements(rhs.col(c)))
             .collect())
+    }
+
+    /// The reduced loads f_i = Tᵀ f in elimination order: the free DOFs' own loads, plus the
+    /// loads on the nodes rigidly joined to them (a force F at offset r adds F and r × F).
+    fn gather_loads(&self, loads: &NodalLoads, mut rhs: faer::ColMut<'_, f64>) {
+        if self.map.is_identity() {
+            for (ii, &dof) in self.free.iter().enumerate() {
+                rhs[ii] = load_component(loads, dof);
+            }
+            return;
+        }
+        for dof in 0..6 * self.n_nodes {
+            let f = load_component(loads, dof);
+            if f != 0.0 {
+                for &(m, c) in self.map.expand(dof) {
+                    if let Some(&ii) = self.position.get(m).filter(|&&ii| ii != usize::MAX) {
+                        rhs[ii] += c * f;
+                    }
+                }
+            }
+        }
+    }
+
+    /// The global displacements q = T q_i of the reduced solution `x` (elimination order).
+    fn scatter_displacements(&self, x: faer::ColRef<'_, f64>) -> NodalDisplacements {
+        let mut u = vec![0.0; 6 * self.n_nodes];
+        if self.map.is_identity() {
+            for (ii, &dof) in self.free.iter().enumerate() {
+                u[dof] = x[ii];
+            }
+        } else {
+            u = self.map.expand_values(|m| match self.position[m] {
+                usize::MAX => 0.0,
+                ii => x[ii],
+            });
+        }
+        NodalDisplacements::from_vector(&u)
     }
 
     /// Solves P K_ff Pᵀ x = b in place; the rows of `rhs` are in elimination order (`free`).
@@ -375,7 +431,8 @@ impl LinearBeamSolver {
     }
 
     /// The support reactions R = K u − f \[N, N m\]: non-zero only at the supported degrees of
-    /// freedom (up to rounding) when `u` solves K u = f. Global equilibrium: the resultant of f + R vanishes.
+    /// freedom (up to rounding) when `u` solves K u = f — and, with rigid joints, at the two
+    /// nodes of each joint, whose constraint forces balance each other. Global equilibrium: the resultant of f + R vanishes.
     pub fn reactions(&self, loads: &NodalLoads, u: &NodalDisplacements) -> NodalLoads {
         let mut r = self.internal_forces(u);
         for (a, b) in r.force.iter_mut().zip(&loads.force) {
@@ -406,15 +463,32 @@ pub(crate) fn elimination_order(
     k: SymbolicSparseColMatRef<'_, usize>,
     n_nodes: usize,
     is_fixed: impl Fn(usize) -> bool,
+    map: &DofMap,
 ) -> Vec<usize> {
     // Every column of a node holds the rows of that node and of its neighbours, 6 per node.
     let mut col_ptr = Vec::with_capacity(n_nodes + 1);
     col_ptr.push(0);
     let mut row_idx = Vec::with_capacity(k.row_idx().len() / 36);
-    for node in 0..n_nodes {
-        let rows = &k.row_idx()[k.col_ptr()[6 * node]..k.col_ptr()[6 * node + 1]];
-        row_idx.extend(rows.iter().step_by(6).map(|&r| r / 6));
-        col_ptr.push(row_idx.len());
+    if map.is_identity() {
+        for node in 0..n_nodes {
+            let rows = &k.row_idx()[k.col_ptr()[6 * node]..k.col_ptr()[6 * node + 1]];
+            row_idx.extend(rows.iter().step_by(6).map(|&r| r / 6));
+            col_ptr.push(row_idx.len());
+        }
+    } else {
+        // A rigidly joined node's neighbours are its independent node's (T q_i couples them).
+        let mut lists: Vec<Vec<usize>> = (0..n_nodes).map(|i| vec![i]).collect();
+        for node in 0..n_nodes {
+            let rows = &k.row_idx()[k.col_ptr()[6 * node]..k.col_ptr()[6 * node + 1]];
+            let m = map.master_node(node);
+            lists[m].extend(rows.iter().step_by(6).map(|&r| map.master_node(r / 6)));
+        }
+        for list in &mut lists {
+            list.sort_unstable();
+            list.dedup();
+            row_idx.extend_from_slice(list);
+            col_ptr.push(row_idx.len());
+        }
     }
     let graph = SymbolicSparseColMatRef::new_checked(n_nodes, n_nodes, &col_ptr, None, &row_idx);
     let mut fwd = vec![0usize; n_nodes];
@@ -430,20 +504,90 @@ pub(crate) fn elimination_order(
     .expect("AMD ordering of the beam's node graph (out of memory or index overflow)");
     fwd.iter()
         .flat_map(|&node| 6 * node..6 * node + 6)
-        .filter(|&dof| !is_fixed(dof))
+        .filter(|&dof| !is_fixed(dof) && !map.is_dependent(dof))
         .collect()
+}
+
+/// The reduced index of every one of `n_dof` global DOFs: its place in `free`, or
+/// `usize::MAX`.
+pub(crate) fn positions(free: &[usize], n_dof: usize) -> Vec<usize> {
+    let mut position = vec![usize::MAX; n_dof];
+    for (ii, &dof) in free.iter().enumerate() {
+        position[dof] = ii;
+    }
+    position
+}
+
+/// The node pairs of a model's joints and whether each is rigid (its topology).
+fn joint_topology<E: BeamElementKind>(model: &BeamModel<E>) -> Vec<([usize; 2], bool)> {
+    model
+        .joints
+        .iter()
+        .map(|j| (j.nodes, j.kind == JointKind::Rigid))
+        .collect()
+}
+
+/// Where the stored entries of a reduced matrix come from in the values of the global one.
+#[derive(Debug, Clone)]
+pub(crate) enum ReducedSource {
+    /// No rigid joints: entry e is the global value `source[e]`.
+    Direct(Vec<usize>),
+    /// With rigid joints, (Tᵀ K T): entry e is Σ c k_p over `terms[ptr[e]..ptr[e + 1]]`.
+    Combined {
+        /// Start of each entry's terms.
+        ptr: Vec<usize>,
+        /// (index in the global values, coefficient).
+        terms: Vec<(usize, f64)>,
+    },
+}
+
+impl ReducedSource {
+    /// Writes the reduced values of the global values `k` into `out`.
+    pub(crate) fn gather(&self, k: &[f64], out: &mut [f64]) {
+        match self {
+            Self::Direct(source) => {
+                for (v, &p) in out.iter_mut().zip(source) {
+                    *v = k[p];
+                }
+            }
+            Self::Combined { ptr, terms } => {
+                for (e, v) in out.iter_mut().enumerate() {
+                    *v = terms[ptr[e]..ptr[e + 1]]
+                        .iter()
+                        .map(|&(p, c)| c * k[p])
+                        .sum();
+                }
+            }
+        }
+    }
+
+    /// The reduced values of the global values `k`.
+    pub(crate) fn gathered(&self, k: &[f64]) -> Vec<f64> {
+        let n = match self {
+            Self::Direct(source) => source.len(),
+            Self::Combined { ptr, .. } => ptr.len() - 1,
+        };
+        let mut out = vec![0.0; n];
+        self.gather(k, &mut out);
+        out
+    }
 }
 
 /// The pattern of the reduced stiffness P K_ff Pᵀ, `free` (global DOFs in elimination order,
 /// each node's free DOFs together and ascending, as [`elimination_order`] gives them) naming
 /// its rows and columns, on the `side` the factorisation reads; and for each of its entries
 /// the index of the same entry in K's values. Built node block by node block: the row blocks
-/// of a column are sorted once per node, by where their node comes in the elimination.
+/// of a column are sorted once per node, by where their node comes in the elimination. With
+/// rigid joints (`map` not the identity) the reduced matrix is Tᵀ K T ([`reduced_combined`]).
 pub(crate) fn reduced_pattern(
     k: SymbolicSparseColMatRef<'_, usize>,
     free: &[usize],
     side: Side,
-) -> (SymbolicSparseColMat<usize>, Vec<usize>) {
+    map: &DofMap,
+) -> (SymbolicSparseColMat<usize>, ReducedSource) {
+    if !map.is_identity() {
+        return reduced_combined(k, free, side, map);
+    }
     let mut position = vec![usize::MAX; k.ncols()];
     for (ii, &dof) in free.iter().enumerate() {
         position[dof] = ii;
@@ -490,7 +634,75 @@ pub(crate) fn reduced_pattern(
     let n = free.len();
     (
         SymbolicSparseColMat::new_checked(n, n, ff_col_ptr, None, ff_row_idx),
-        source,
+        ReducedSource::Direct(source),
+    )
+}
+
+/// The pattern of Tᵀ K T on `free` (elimination order, the `side` triangle) and each entry's
+/// terms: (T^T K T)_{ii,jj} = Σ_{i,j} T_{i,ii} K_ij T_{j,jj} over the stored entries of K,
+/// summed in the order of K's entries (deterministic).
+fn reduced_combined(
+    k: SymbolicSparseColMatRef<'_, usize>,
+    free: &[usize],
+    side: Side,
+    map: &DofMap,
+) -> (SymbolicSparseColMat<usize>, ReducedSource) {
+    let position = positions(free, k.ncols());
+    let (col_ptr, row_idx) = (k.col_ptr(), k.row_idx());
+    let mut items: Vec<(usize, usize, usize, f64)> = Vec::with_capacity(row_idx.len() / 2);
+    for j in 0..k.ncols() {
+        for (p, &i) in row_idx
+            .iter()
+            .enumerate()
+            .take(col_ptr[j + 1])
+            .skip(col_ptr[j])
+        {
+            for &(mj, cj) in map.expand(j) {
+                let jj = position[mj];
+                if jj == usize::MAX {
+                    continue;
+                }
+                for &(mi, ci) in map.expand(i) {
+                    let ii = position[mi];
+                    let keep = ii != usize::MAX
+                        && match side {
+                            Side::Upper => ii <= jj,
+                            Side::Lower => ii >= jj,
+                        };
+                    if keep {
+                        items.push((jj, ii, p, ci * cj));
+                    }
+                }
+            }
+        }
+    }
+    items.sort_unstable_by_key(|&(jj, ii, p, _)| (jj, ii, p));
+    let n = free.len();
+    let mut ff_col_ptr = vec![0usize; n + 1];
+    let mut ff_row_idx = Vec::new();
+    let mut ptr = vec![0usize];
+    let mut terms = Vec::with_capacity(items.len());
+    let mut last: Option<(usize, usize)> = None;
+    for &(jj, ii, p, c) in &items {
+        if last != Some((jj, ii)) {
+            if last.is_some() {
+                ptr.push(terms.len());
+            }
+            ff_row_idx.push(ii);
+            ff_col_ptr[jj + 1] += 1;
+            last = Some((jj, ii));
+        }
+        terms.push((p, c));
+    }
+    if last.is_some() {
+        ptr.push(terms.len());
+    }
+    for jj in 0..n {
+        ff_col_ptr[jj + 1] += ff_col_ptr[jj];
+    }
+    (
+        SymbolicSparseColMat::new_checked(n, n, ff_col_ptr, None, ff_row_idx),
+        ReducedSource::Combined { ptr, terms },
     )
 }
 
@@ -639,6 +851,7 @@ pub(crate) mod tests {
             nodes,
             elements,
             support: Support::Clamped { node: 0 },
+            joints: Vec::new(),
         }
     }
 

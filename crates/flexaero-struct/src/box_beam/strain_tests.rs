@@ -320,6 +320,7 @@ fn box_cantilever(sec: &BoxBeamSection) -> BeamModel<SectionBeamElement> {
             })
             .collect(),
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 

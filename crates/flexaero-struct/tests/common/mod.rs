@@ -58,5 +58,6 @@ pub fn coupled_cantilever(
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }

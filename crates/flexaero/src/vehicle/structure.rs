@@ -272,6 +272,7 @@ pub fn build_tube_beam(
         nodes,
         elements,
         support,
+        joints: Vec::new(),
     };
     beam.validate().map_err(|source| FlexaeroError::Structure {
         surface: s.name.clone(),
@@ -515,6 +516,7 @@ pub fn build_box_beam(
         nodes,
         elements,
         support,
+        joints: Vec::new(),
     };
     beam.validate().map_err(|source| FlexaeroError::Structure {
         surface: s.name.clone(),

@@ -30,6 +30,7 @@ fn model() -> BeamModel {
         nodes,
         elements,
         support: Support::Clamped { node: 0 },
+        joints: Vec::new(),
     }
 }
 
