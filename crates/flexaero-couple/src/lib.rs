@@ -28,8 +28,8 @@ pub mod typical_section;
 pub use aero_model::{Aerodynamics, MeshTransfer, PanelMethod, PanelWingTransfer};
 pub use fixed_point::{CouplingMethod, CouplingSettings, CouplingStatus, DivergenceReason};
 pub use static_aeroelastic::{
-    AeroelasticConfiguration, FlexibleSurface, StaticAeroelastic, StaticAeroelasticSolution,
-    StaticLoadCase,
+    AeroelasticConfiguration, FlexibleSurface, JoinedStructure, StaticAeroelastic,
+    StaticAeroelasticSolution, StaticLoadCase,
 };
 
 /// Errors of the coupling crate.

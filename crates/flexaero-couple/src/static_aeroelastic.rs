@@ -66,6 +66,28 @@ pub struct StaticLoadCase {
     pub gravity: Vec3,
 }
 
+/// Component beams joined into one structure, a vehicle's: the flexible surfaces' beams and
+/// beams that carry no aerodynamic surface (a fuselage), connected by rigid or elastic joints
+/// ([`flexaero_struct::Joint`]) and held by one support. Each flexible surface's beam is a node
+/// range of `model` with the same nodes and elements, renumbered: the transfers and the
+/// post-processing keep working on the component beams.
+#[derive(Debug, Clone)]
+pub struct JoinedStructure<E = BeamElement> {
+    /// The joined model.
+    pub model: BeamModel<E>,
+    /// The first node of each flexible surface's beam in `model`, in the order of
+    /// [`AeroelasticConfiguration::flexible`].
+    pub surface_nodes: Vec<usize>,
+    /// Apply the weight of the whole structure under the load case's gravity (the elements'
+    /// own, lumped half to each end node, and that of `masses`, consistent); the flexible
+    /// surfaces' own `weight`, `masses` and `applied_loads` are then not used.
+    pub weight: bool,
+    /// The mass not in the elements' sections, on the joined model's nodes and elements.
+    pub masses: MassModel,
+    /// Loads that depend neither on the deformation nor on the flight condition [N, N m].
+    pub applied_loads: NodalLoads,
+}
+
 /// All surfaces of a vehicle (undeformed) and the flexible ones among them; `M` is the aero
 /// mesh type, `T` the transfer of a flexible surface, `E` its beam element kind.
 #[derive(Debug, Clone)]
@@ -74,6 +96,9 @@ pub struct AeroelasticConfiguration<M = SurfaceMesh, T = SurfaceTransfer, E = Be
     pub meshes: Vec<M>,
     /// The flexible surfaces.
     pub flexible: Vec<FlexibleSurface<T, E>>,
+    /// The structure joining the flexible surfaces' beams (and other beams) into one; `None`:
+    /// each flexible surface's beam is a structure of its own with its own support.
+    pub joined: Option<JoinedStructure<E>>,
 }
 
 /// The coupled state at an equilibrium (or at the last iterate when not converged).
@@ -89,21 +114,53 @@ pub struct StaticAeroelasticSolution<M = SurfaceMesh, S = VlmSolution> {
     pub displacements: Vec<NodalDisplacements>,
     /// Nodal loads on each flexible surface's beam (aero + fixed).
     pub loads: Vec<NodalLoads>,
+    /// The loads and displacements of the whole joined structure, when there is one.
+    pub joined: Option<(NodalLoads, NodalDisplacements)>,
     /// Deformed aero meshes of every surface.
     pub meshes: Vec<M>,
     /// The aerodynamic solution on the deformed meshes.
     pub aero: S,
 }
 
+/// The structures of the coupled problem with their factored stiffnesses: one per flexible
+/// surface, or the joined vehicle structure.
+#[derive(Debug, Clone)]
+enum Structures {
+    Separate(Vec<LinearBeamSolver>),
+    Joined {
+        solver: Box<LinearBeamSolver>,
+        surface_nodes: Vec<usize>,
+    },
+}
+
+impl Structures {
+    fn solvers(&self) -> &[LinearBeamSolver] {
+        match self {
+            Self::Separate(s) => s,
+            Self::Joined { solver, .. } => std::slice::from_ref(solver.as_ref()),
+        }
+    }
+}
+
 /// The solver: owns the factored beam stiffnesses and the aerodynamic model `A` (by default
 /// the vortex lattice) with its workspace; `E` is the beam element kind of the model.
+///
+/// **Residual form.** The state is the structural displacement vector q of every structure
+/// (the flexible surfaces' beams one after the other, or the joined structure's nodes), the
+/// coupled problem the structural residual R_s(q) = K q − f(q) with
+/// f(q) = Hᵀ f_aero(mesh₀ + H q) + f_fixed ([`Self::structural_loads`],
+/// [`Self::structural_residual`]; the aerodynamic residual is solved inside f, the lattice
+/// being linear in its circulations). The fixed-point map the Gauss–Seidel/Aitken and
+/// Newton–Krylov solvers iterate is built on the same two operators, G(q) = K⁻¹ f(q)
+/// ([`Self::solve_structure`]), so q = G(q) ⟺ R_s(q) = 0 on the free degrees of freedom; a
+/// time integrator adds M q̈ to the same residual.
 pub struct StaticAeroelastic<
     A: Aerodynamics = VortexLatticeSolver,
     T = SurfaceTransfer,
     E: BeamElementKind = BeamElement,
 > {
     model: AeroelasticConfiguration<A::Mesh, T, E>,
-    beams: Vec<LinearBeamSolver>,
+    structures: Structures,
     aero: A,
     settings: CouplingSettings,
 }
@@ -121,20 +178,34 @@ impl<E: BeamElementKind> StaticAeroelastic<VortexLatticeSolver, SurfaceTransfer,
 
 impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroelastic<A, T, E> {
     /// The coupled solver with the aerodynamic model `aero`; assembles and factors each beam
-    /// once.
+    /// (or the joined structure) once.
+    ///
+    /// Errors: a structural model error; a joined structure whose node ranges do not hold the
+    /// flexible surfaces' beams ([`CoupleError::Mismatch`]).
     pub fn with_aero(
         model: AeroelasticConfiguration<A::Mesh, T, E>,
         aero: A,
         settings: CouplingSettings,
     ) -> Result<Self, CoupleError> {
-        let beams = model
-            .flexible
-            .iter()
-            .map(|f| LinearBeamSolver::new(&f.beam))
-            .collect::<Result<Vec<_>, _>>()?;
+        let structures = match &model.joined {
+            None => Structures::Separate(
+                model
+                    .flexible
+                    .iter()
+                    .map(|f| LinearBeamSolver::new(&f.beam))
+                    .collect::<Result<Vec<_>, _>>()?,
+            ),
+            Some(joined) => {
+                check_joined(joined, &model.flexible)?;
+                Structures::Joined {
+                    solver: Box::new(LinearBeamSolver::new(&joined.model)?),
+                    surface_nodes: joined.surface_nodes.clone(),
+                }
+            }
+        };
         Ok(Self {
             model,
-            beams,
+            structures,
             aero,
             settings,
         })
@@ -143,6 +214,86 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
     /// The model solved.
     pub fn model(&self) -> &AeroelasticConfiguration<A::Mesh, T, E> {
         &self.model
+    }
+
+    /// The length of the structural state q (module docs of [`StaticAeroelastic`]).
+    pub fn state_len(&self) -> usize {
+        self.structures
+            .solvers()
+            .iter()
+            .map(|s| 6 * s.n_nodes())
+            .sum()
+    }
+
+    /// The structural loads f(q) at the state `q` under `load`: the aerodynamic loads on the
+    /// meshes deformed by q, through the transfers, plus the fixed loads (weight, applied
+    /// loads), laid out like q.
+    pub fn structural_loads(
+        &mut self,
+        load: &StaticLoadCase,
+        q: &[f64],
+    ) -> Result<Vec<f64>, CoupleError> {
+        self.check_state(q)?;
+        let fixed = fixed_loads(&self.model, &self.structures, load);
+        let mut pass = Loop {
+            model: &self.model,
+            structures: &self.structures,
+            aero: &mut self.aero,
+            flow: &load.free_stream,
+            fixed: &fixed,
+            last: None,
+        };
+        let (_, _, loads) = pass.loads(q)?;
+        Ok(loads.iter().flat_map(|l| l.to_vector()).collect())
+    }
+
+    /// The structural residual R_s(q) = Tᵀ (K q − f(q)) on the free (unsupported,
+    /// independent) degrees of freedom of every structure, in each solver's elimination order
+    /// — zero at an equilibrium (T: the rigid joints, [`flexaero_struct::DofMap`]).
+    pub fn structural_residual(
+        &mut self,
+        load: &StaticLoadCase,
+        q: &[f64],
+    ) -> Result<Vec<f64>, CoupleError> {
+        let f = self.structural_loads(load, q)?;
+        let mut residual = Vec::new();
+        let mut offset = 0;
+        for solver in self.structures.solvers() {
+            let n = 6 * solver.n_nodes();
+            let u = NodalDisplacements::from_vector(&q[offset..offset + n]);
+            let loads = NodalLoads::from_vector(&f[offset..offset + n]);
+            residual.extend(solver.reduced_residual(&u, &loads));
+            offset += n;
+        }
+        Ok(residual)
+    }
+
+    /// q = K⁻¹ f for loads `f` laid out like the state (each structure's supports and joints
+    /// applied).
+    pub fn solve_structure(&self, f: &[f64]) -> Result<Vec<f64>, CoupleError> {
+        self.check_state(f)?;
+        let mut q = Vec::with_capacity(f.len());
+        let mut offset = 0;
+        for solver in self.structures.solvers() {
+            let n = 6 * solver.n_nodes();
+            let u = solver.solve(&NodalLoads::from_vector(&f[offset..offset + n]))?;
+            q.extend(u.to_vector());
+            offset += n;
+        }
+        Ok(q)
+    }
+
+    fn check_state(&self, q: &[f64]) -> Result<(), CoupleError> {
+        let n = self.state_len();
+        if q.len() == n {
+            Ok(())
+        } else {
+            Err(CoupleError::OutOfRange {
+                quantity: "structural state length".into(),
+                value: q.len() as f64,
+                range: format!("= {n} (6 per node of every structure)"),
+            })
+        }
     }
 
     /// The static aeroelastic equilibrium under `load`, starting from the undeformed shape.
@@ -162,52 +313,22 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
         load: &StaticLoadCase,
         initial: Option<&[NodalDisplacements]>,
     ) -> Result<StaticAeroelasticSolution<A::Mesh, A::Solution>, CoupleError> {
-        let n_dof: Vec<usize> = self
-            .model
-            .flexible
-            .iter()
-            .map(|f| 6 * f.beam.nodes.len())
-            .collect();
         let settings = self.settings;
-        let weights: Vec<NodalLoads> = self
-            .model
-            .flexible
-            .iter()
-            .map(|f| {
-                let mut loads = f.applied_loads.clone();
-                if f.weight {
-                    loads += &f.beam.gravity_loads(load.gravity);
-                    if !f.masses.is_empty() {
-                        loads += &f.masses.body_force_loads(&f.beam, load.gravity);
-                    }
-                }
-                loads
-            })
-            .collect();
+        let n_state = self.state_len();
+        let fixed = fixed_loads(&self.model, &self.structures, load);
+        let u0 = initial_state(&self.model, &self.structures, n_state, initial);
         let mut map = Loop {
             model: &self.model,
-            beams: &self.beams,
+            structures: &self.structures,
             aero: &mut self.aero,
             flow: &load.free_stream,
-            weights: &weights,
-            n_dof: &n_dof,
+            fixed: &fixed,
             last: None,
         };
-        if n_dof.is_empty() {
+        if n_state == 0 {
             let state = map.evaluate(&[])?;
             return Ok(state.into_solution(CouplingStatus::Converged, Vec::new(), 1));
         }
-        let u0 = match initial {
-            Some(d)
-                if d.len() == n_dof.len()
-                    && d.iter()
-                        .zip(&n_dof)
-                        .all(|(d, &n)| 6 * d.translation.len() == n) =>
-            {
-                d.iter().flat_map(|d| d.to_vector()).collect()
-            }
-            _ => vec![0.0; n_dof.iter().sum()],
-        };
         let fp = solve_fixed_point(&mut map, &u0, &settings)?;
         let mut evaluations = fp.evaluations;
         let state = match (&fp.status, map.last.take()) {
@@ -238,6 +359,100 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
     }
 }
 
+/// Checks that every flexible surface's beam is the node range of the joined model it names.
+fn check_joined<T, E: BeamElementKind>(
+    joined: &JoinedStructure<E>,
+    flexible: &[FlexibleSurface<T, E>],
+) -> Result<(), CoupleError> {
+    let mismatch = |k: usize, reason: String| CoupleError::Mismatch {
+        surface: format!("flexible surface {k}"),
+        reason,
+    };
+    if joined.surface_nodes.len() != flexible.len() {
+        return Err(mismatch(
+            flexible.len(),
+            format!(
+                "the joined structure places {} surface beams, the configuration has {}",
+                joined.surface_nodes.len(),
+                flexible.len()
+            ),
+        ));
+    }
+    for (k, (f, &first)) in flexible.iter().zip(&joined.surface_nodes).enumerate() {
+        let n = f.beam.nodes.len();
+        let placed = joined.model.nodes.get(first..first + n);
+        if placed != Some(&f.beam.nodes[..]) {
+            return Err(mismatch(
+                k,
+                format!("its beam's {n} nodes are not nodes {first}.. of the joined structure"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// The fixed loads of every structure: per flexible surface its applied loads and (if it
+/// carries its weight) the weight of its beam and masses; for a joined structure its own.
+fn fixed_loads<T, E: BeamElementKind>(
+    model: &AeroelasticConfiguration<impl Sized, T, E>,
+    structures: &Structures,
+    load: &StaticLoadCase,
+) -> Vec<NodalLoads> {
+    let weigh = |beam: &BeamModel<E>, masses: &MassModel, applied: &NodalLoads, weight: bool| {
+        let mut loads = applied.clone();
+        if weight {
+            loads += &beam.gravity_loads(load.gravity);
+            if !masses.is_empty() {
+                loads += &masses.body_force_loads(beam, load.gravity);
+            }
+        }
+        loads
+    };
+    match (structures, &model.joined) {
+        (Structures::Joined { .. }, Some(j)) => {
+            vec![weigh(&j.model, &j.masses, &j.applied_loads, j.weight)]
+        }
+        _ => model
+            .flexible
+            .iter()
+            .map(|f| weigh(&f.beam, &f.masses, &f.applied_loads, f.weight))
+            .collect(),
+    }
+}
+
+/// The initial structural state: `initial` (per flexible surface) placed into the state when
+/// it fits, else zero.
+fn initial_state<M, T, E>(
+    model: &AeroelasticConfiguration<M, T, E>,
+    structures: &Structures,
+    n_state: usize,
+    initial: Option<&[NodalDisplacements]>,
+) -> Vec<f64> {
+    let mut u0 = vec![0.0; n_state];
+    let Some(d) = initial else { return u0 };
+    let fits = d.len() == model.flexible.len()
+        && d.iter()
+            .zip(&model.flexible)
+            .all(|(d, f)| d.translation.len() == f.beam.nodes.len());
+    if !fits {
+        return u0;
+    }
+    let mut offset = 0;
+    for (k, d) in d.iter().enumerate() {
+        let start = match structures {
+            Structures::Separate(_) => {
+                let s = offset;
+                offset += 6 * d.translation.len();
+                s
+            }
+            Structures::Joined { surface_nodes, .. } => 6 * surface_nodes[k],
+        };
+        let v = d.to_vector();
+        u0[start..start + v.len()].copy_from_slice(&v);
+    }
+    u0
+}
+
 /// Largest structural rotation of an accepted equilibrium [rad] (20°): beyond it the linear
 /// beam and the small-rotation rigid links (x ↦ x + θ × r) distort the geometry by more than
 /// 1 − cos 20° ≈ 6 %.
@@ -249,6 +464,7 @@ struct LoopState<M, S> {
     aero: S,
     loads: Vec<NodalLoads>,
     displacements: Vec<NodalDisplacements>,
+    joined: Option<(NodalLoads, NodalDisplacements)>,
 }
 
 impl<M, S> LoopState<M, S> {
@@ -264,51 +480,109 @@ impl<M, S> LoopState<M, S> {
             loop_evaluations,
             displacements: self.displacements,
             loads: self.loads,
+            joined: self.joined,
             meshes: self.meshes,
             aero: self.aero,
         }
     }
 }
 
+/// The deformed meshes, their aerodynamic solution and the loads of every structure.
+type PassLoads<A> = (
+    Vec<<A as Aerodynamics>::Mesh>,
+    <A as Aerodynamics>::Solution,
+    Vec<NodalLoads>,
+);
+
 struct Loop<'a, A: Aerodynamics, T, E> {
     model: &'a AeroelasticConfiguration<A::Mesh, T, E>,
-    beams: &'a [LinearBeamSolver],
+    structures: &'a Structures,
     aero: &'a mut A,
     flow: &'a FreeStream,
-    weights: &'a [NodalLoads],
-    n_dof: &'a [usize],
+    /// The fixed loads of every structure ([`fixed_loads`]).
+    fixed: &'a [NodalLoads],
     /// The state of the last pass whose outputs were all finite.
     last: Option<LoopState<A::Mesh, A::Solution>>,
 }
 
 impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
-    fn evaluate(&mut self, u: &[f64]) -> Result<LoopState<A::Mesh, A::Solution>, CoupleError> {
+    /// The displacements of flexible surface `k`'s beam in the state `q`.
+    fn surface_displacements(&self, q: &[f64], k: usize) -> NodalDisplacements {
+        let n = 6 * self.model.flexible[k].beam.nodes.len();
+        let start = match self.structures {
+            Structures::Separate(_) => self.model.flexible[..k]
+                .iter()
+                .map(|f| 6 * f.beam.nodes.len())
+                .sum(),
+            Structures::Joined { surface_nodes, .. } => 6 * surface_nodes[k],
+        };
+        NodalDisplacements::from_vector(&q[start..start + n])
+    }
+
+    /// f(q): the deformed meshes, their aerodynamic solution and the loads of every
+    /// structure (aero through the transfers + fixed).
+    fn loads(&mut self, q: &[f64]) -> Result<PassLoads<A>, CoupleError> {
         let mut meshes = self.model.meshes.clone();
-        let mut offset = 0;
-        for (f, &n) in self.model.flexible.iter().zip(self.n_dof) {
-            let d = NodalDisplacements::from_vector(&u[offset..offset + n]);
-            meshes[f.surface] = f.transfer.deform(&d);
-            offset += n;
+        for (k, f) in self.model.flexible.iter().enumerate() {
+            meshes[f.surface] = f.transfer.deform(&self.surface_displacements(q, k));
         }
         let aero = self.aero.solve(&meshes, self.flow)?;
-        let mut loads = Vec::with_capacity(self.model.flexible.len());
-        let mut displacements = Vec::with_capacity(self.model.flexible.len());
-        for ((f, beam), weight) in self.model.flexible.iter().zip(self.beams).zip(self.weights) {
-            let mut l = f.transfer.loads(A::forces(&aero, f.surface));
-            for (a, b) in l.force.iter_mut().zip(&weight.force) {
-                *a += b;
+        let mut loads = self.fixed.to_vec();
+        for (k, f) in self.model.flexible.iter().enumerate() {
+            let surface = f.transfer.loads(A::forces(&aero, f.surface));
+            let (target, first) = match self.structures {
+                Structures::Separate(_) => (&mut loads[k], 0),
+                Structures::Joined { surface_nodes, .. } => (&mut loads[0], surface_nodes[k]),
+            };
+            for (i, (force, moment)) in surface.force.iter().zip(&surface.moment).enumerate() {
+                target.force[first + i] += force;
+                target.moment[first + i] += moment;
             }
-            for (a, b) in l.moment.iter_mut().zip(&weight.moment) {
-                *a += b;
-            }
-            displacements.push(beam.solve(&l)?);
-            loads.push(l);
         }
-        Ok(LoopState {
-            meshes,
-            aero,
-            loads,
-            displacements,
+        Ok((meshes, aero, loads))
+    }
+
+    /// One pass: f(q), then G(q) = K⁻¹ f(q).
+    fn evaluate(&mut self, q: &[f64]) -> Result<LoopState<A::Mesh, A::Solution>, CoupleError> {
+        let (meshes, aero, loads) = self.loads(q)?;
+        let solved = self
+            .structures
+            .solvers()
+            .iter()
+            .zip(&loads)
+            .map(|(solver, l)| solver.solve(l))
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(match self.structures {
+            Structures::Separate(_) => LoopState {
+                meshes,
+                aero,
+                loads,
+                displacements: solved,
+                joined: None,
+            },
+            Structures::Joined { surface_nodes, .. } => {
+                let slice = |first: usize, n: usize, d: &NodalDisplacements| NodalDisplacements {
+                    translation: d.translation[first..first + n].to_vec(),
+                    rotation: d.rotation[first..first + n].to_vec(),
+                };
+                let (all_loads, all_u) = (&loads[0], &solved[0]);
+                let sizes = self.model.flexible.iter().map(|f| f.beam.nodes.len());
+                let (mut surface_loads, mut displacements) = (Vec::new(), Vec::new());
+                for (&first, n) in surface_nodes.iter().zip(sizes) {
+                    surface_loads.push(NodalLoads {
+                        force: all_loads.force[first..first + n].to_vec(),
+                        moment: all_loads.moment[first..first + n].to_vec(),
+                    });
+                    displacements.push(slice(first, n, all_u));
+                }
+                LoopState {
+                    meshes,
+                    aero,
+                    loads: surface_loads,
+                    displacements,
+                    joined: Some((loads[0].clone(), solved[0].clone())),
+                }
+            }
         })
     }
 }
@@ -326,11 +600,14 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> FixedPointMap for Loop<'_, A,
             }
             Err(e) => return Err(e),
         };
-        let g: Vec<f64> = state
-            .displacements
-            .iter()
-            .flat_map(|d| d.to_vector())
-            .collect();
+        let g: Vec<f64> = match &state.joined {
+            Some((_, all)) => all.to_vector(),
+            None => state
+                .displacements
+                .iter()
+                .flat_map(|d| d.to_vector())
+                .collect(),
+        };
         if g.iter().all(|x| x.is_finite()) {
             self.last = Some(state);
         }

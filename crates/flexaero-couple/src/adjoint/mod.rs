@@ -504,6 +504,7 @@ impl CoupledResidual {
                 masses: flexaero_struct::MassModel::default(),
                 applied_loads: NodalLoads::zeros(n_nodes),
             }],
+            joined: None,
         };
         let mut solver =
             StaticAeroelastic::new(configuration, VlmSettings::default(), self.loop_settings())?;

@@ -413,6 +413,15 @@ impl LinearBeamSolver {
         SparseColMatRef::new(self.k_pattern.as_ref(), &self.k_values)
     }
 
+    /// The residual Tᵀ (K u − f) on the free (unsupported, independent) degrees of freedom,
+    /// in elimination order: zero when `u` solves K u = f (T: the rigid joints, [`DofMap`]).
+    pub fn reduced_residual(&self, u: &NodalDisplacements, f: &NodalLoads) -> Vec<f64> {
+        let r = self.reactions(f, u);
+        let mut out = Mat::<f64>::zeros(self.free.len(), 1);
+        self.gather_loads(&r, out.col_mut(0));
+        (0..self.free.len()).map(|i| out[(i, 0)]).collect()
+    }
+
     /// The internal (elastic) nodal forces K u \[N, N m\].
     pub fn internal_forces(&self, u: &NodalDisplacements) -> NodalLoads {
         let uv = u.to_vector();

@@ -270,6 +270,7 @@ impl Vehicle {
         let lattice = AeroelasticConfiguration {
             meshes: surfaces.iter().map(|s| s.mesh.clone()).collect(),
             flexible,
+            joined: None,
         };
         let panel = panel.then(|| {
             let n_surfaces = thick.len();
@@ -284,6 +285,7 @@ impl Vehicle {
                 coupled: AeroelasticConfiguration {
                     meshes,
                     flexible: panel_flexible,
+                    joined: None,
                 },
                 n_surfaces,
                 bodies: revolution,
