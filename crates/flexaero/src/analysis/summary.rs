@@ -9,12 +9,14 @@
 
 use flexaero_aero::viscous::ViscousFlow;
 use flexaero_aero::{AeroCoefficients, StripLoad};
+use flexaero_core::Vec3;
 use flexaero_couple::{CouplingStatus, StaticAeroelasticSolution};
 use flexaero_geom::SurfaceMesh;
 use flexaero_geom::thick_wing::camber_of_thick;
 use flexaero_struct::box_beam::box_element_failure;
 use flexaero_struct::{
-    NodalDisplacements, element_stresses, failure_values, ks_failure, thickness_radius_margins,
+    NodalDisplacements, NodalLoads, element_stresses, failure_values, ks_failure,
+    thickness_radius_margins,
 };
 use serde::Serialize;
 
@@ -119,11 +121,92 @@ pub struct StaticSummary {
     /// wing presses down (CL < 0 with lift positive up, along +z for zero angle of attack).
     #[serde(rename = "downforce_N", skip_serializing_if = "Option::is_none")]
     pub downforce: Option<f64>,
+    /// Present for a joined vehicle structure (`[[beam]]`, `[[joint]]`): its mass properties,
+    /// displacements and support reaction.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub vehicle_structure: Option<VehicleStructureSummary>,
     /// Present for models with composite boxes: says how their failure is judged (first-ply
     /// Tsai–Wu by the omni envelope) and that `thickness_minus_radius_max` covers the tubes
     /// only.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub stress_evaluation: Option<String>,
+}
+
+/// The joined vehicle structure in the summary.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct VehicleStructureSummary {
+    /// Mass of every component with its point and non-structural masses [kg].
+    pub mass_kg: f64,
+    /// Centre of gravity of that mass [m] (undeformed).
+    pub centre_of_gravity_m: [f64; 3],
+    /// Inertia tensor about the centre of gravity [kg m²], rows.
+    pub inertia_kg_m2: [[f64; 3]; 3],
+    /// Force [N] and moment [N m] the support exerts on the structure (global axes, moment
+    /// about the support node): it balances the air loads and the weight.
+    pub support_reaction_force_n: [f64; 3],
+    /// The reaction moment [N m].
+    pub support_reaction_moment_n_m: [f64; 3],
+    /// Largest displacement of each component [m], in component order.
+    pub components: Vec<ComponentDisplacement>,
+}
+
+/// The largest displacement of one component of the joined structure.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ComponentDisplacement {
+    /// The component (a surface's or a beam's name).
+    pub name: String,
+    /// Largest |u| over its nodes [m].
+    pub max_displacement_m: f64,
+    /// Largest |θ| over its nodes [deg].
+    pub max_rotation_deg: f64,
+}
+
+/// The vehicle-structure block of a joined solution: mass properties from the consistent
+/// mass matrix (Φᵀ M Φ), the support reaction R = K u − f at the support node.
+fn vehicle_structure_summary(
+    vehicle: &Vehicle,
+    joined: Option<&(NodalLoads, NodalDisplacements)>,
+) -> Result<Option<VehicleStructureSummary>, FlexaeroError> {
+    let (Some(structure), Some((loads, u))) = (&vehicle.lattice.joined, joined) else {
+        return Ok(None);
+    };
+    let model = &structure.model;
+    let props = flexaero_struct::MassProperties::of(model, &structure.masses);
+    let solver = flexaero_struct::LinearBeamSolver::new(model).map_err(|source| {
+        FlexaeroError::Structure {
+            surface: "vehicle structure".into(),
+            source,
+        }
+    })?;
+    let reactions = solver.reactions(loads, u);
+    let at = model.nodes[solver.support_node()];
+    let (force, moment) = reactions.resultant(&model.nodes, &at);
+    let v3 = |v: Vec3| [v.x, v.y, v.z];
+    let components = vehicle
+        .components
+        .iter()
+        .map(|c| ComponentDisplacement {
+            name: c.name.clone(),
+            max_displacement_m: c
+                .nodes()
+                .map(|i| u.translation[i].norm())
+                .fold(0.0, f64::max),
+            max_rotation_deg: c
+                .nodes()
+                .map(|i| u.rotation[i].norm())
+                .fold(0.0, f64::max)
+                .to_degrees(),
+        })
+        .collect();
+    let inertia = props.inertia;
+    Ok(Some(VehicleStructureSummary {
+        mass_kg: props.mass,
+        centre_of_gravity_m: v3(props.centre_of_gravity),
+        inertia_kg_m2: [0, 1, 2].map(|r| [0, 1, 2].map(|c| inertia[(r, c)])),
+        support_reaction_force_n: v3(force),
+        support_reaction_moment_n_m: v3(moment),
+        components,
+    }))
 }
 
 /// The `stress_evaluation` note of a model with composite-box structures.
@@ -197,6 +280,10 @@ pub fn reduce_vlm(
         &solution.residual_history,
         solution.loop_evaluations,
     )?;
+    let summary = StaticSummary {
+        vehicle_structure: vehicle_structure_summary(vehicle, solution.joined.as_ref())?,
+        ..summary
+    };
     Ok(StaticResult {
         summary,
         spanwise,
@@ -463,6 +550,7 @@ fn reduce_parts(
         n_panels: aero.n_panels,
         cf_net: aero.cf_net,
         downforce: vehicle.has_inverted_surface().then_some(-aero.lift),
+        vehicle_structure: None,
         stress_evaluation: composite.then(|| COMPOSITE_FAILURE_MODEL.to_string()),
     };
     Ok((summary, spanwise))

@@ -12,6 +12,7 @@
 //! parse with the study's own settings type.
 
 pub mod aero;
+pub mod assembly;
 pub mod body;
 pub mod check;
 pub mod structure;
@@ -27,6 +28,9 @@ use crate::FlexaeroError;
 pub use aero::{
     Aero, AeroKind, Coupling, CouplingMethodKind, FormFactorMachKind, PanelCase,
     PanelRelaxationCase, PanelSolverKind,
+};
+pub use assembly::{
+    BeamComponent, BeamPointMass, JointCase, JointKindCase, SupportCase, SupportKindCase,
 };
 pub use body::{Body, BodyKind, BodyShape, MeshFormat, RevolutionProfile};
 use check::{check, check_count, check_finite, closed, open_closed};
@@ -56,6 +60,15 @@ pub struct Case {
     pub surface: Vec<Surface>,
     /// Closed bodies for the panel method.
     pub body: Vec<Body>,
+    /// Beams of the vehicle structure that carry no surface (a fuselage).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub beam: Vec<BeamComponent>,
+    /// Joints connecting the surfaces' structures and the beams into one structure.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub joint: Vec<JointCase>,
+    /// The support of the joined structure.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub support: Option<SupportCase>,
     /// The study to run (`[study]`; a case file without it runs one static analysis).
     pub study: StudyTable,
 }
@@ -87,6 +100,17 @@ struct CaseFile {
     /// for a hull: bodies of revolution or surface meshes read from a file.
     #[serde(default)]
     body: Vec<Body>,
+    /// Beams of the vehicle structure that carry no lifting surface, e.g. a `[[beam]]` for the
+    /// fuselage; with beams or joints the case's structures form one joined structure.
+    #[serde(default)]
+    beam: Vec<BeamComponent>,
+    /// Joints between two components (structural surfaces and beams), at the node of each
+    /// nearest to a point, rigid or elastic, e.g. the wing on the fuselage.
+    #[serde(default)]
+    joint: Vec<JointCase>,
+    /// The one support of the joined structure (with `[[beam]]` or `[[joint]]` only).
+    #[serde(default)]
+    support: Option<SupportCase>,
     /// The study to run: `kind` ("static", "sweep", "optimisation", "polar", "tailoring", …)
     /// and its settings, listed under "[study] kind = …" below; absent: one static analysis.
     #[serde(default)]
@@ -137,6 +161,9 @@ impl TryFrom<CaseFile> for Case {
             coupling: f.coupling,
             surface: f.surface,
             body: f.body,
+            beam: f.beam,
+            joint: f.joint,
+            support: f.support,
             study: given.pop().map(|(_, s)| s).unwrap_or_default(),
         })
     }
@@ -392,6 +419,7 @@ impl Case {
                 });
             }
         }
+        self.validate_assembly()?;
         let panels = self.panel_count_estimate();
         if panels > MAX_PANELS {
             return Err(FlexaeroError::OutOfRange {
@@ -403,6 +431,118 @@ impl Case {
                     MAX_PANELS * MAX_PANELS * 8 / 1_000_000_000
                 ),
             });
+        }
+        Ok(())
+    }
+
+    /// True when the surfaces' structures and the beams form one joined structure
+    /// (`[[beam]]` or `[[joint]]` given).
+    pub fn is_joined(&self) -> bool {
+        !self.beam.is_empty() || !self.joint.is_empty()
+    }
+
+    /// Checks `[[beam]]`, `[[joint]]` and `[support]` and how they fit the surfaces.
+    fn validate_assembly(&self) -> Result<(), FlexaeroError> {
+        for (k, b) in self.beam.iter().enumerate() {
+            b.validate(&format!("beam[{k}]"))?;
+            if self.beam[..k].iter().any(|o| o.name == b.name)
+                || self.surface.iter().any(|o| o.name == b.name)
+            {
+                return Err(FlexaeroError::Invalid {
+                    key: format!("beam[{k}].name"),
+                    reason: format!("'{}' is used by another beam or surface", b.name),
+                });
+            }
+        }
+        let is_component = |name: &str| {
+            self.beam.iter().any(|b| b.name == name)
+                || self
+                    .surface
+                    .iter()
+                    .any(|s| s.name == name && s.structure.is_some())
+        };
+        let components = || {
+            self.surface
+                .iter()
+                .filter(|s| s.structure.is_some())
+                .map(|s| s.name.as_str())
+                .chain(self.beam.iter().map(|b| b.name.as_str()))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        for (k, j) in self.joint.iter().enumerate() {
+            let at = format!("joint[{k}]");
+            j.validate(&at)?;
+            for (key, name) in [("parent", &j.parent), ("child", &j.child)] {
+                if !is_component(name) {
+                    return Err(FlexaeroError::Invalid {
+                        key: format!("{at}.{key}"),
+                        reason: format!(
+                            "'{name}' is not a beam or a surface with a structure; the                              components are: {}",
+                            components()
+                        ),
+                    });
+                }
+            }
+        }
+        match (&self.support, self.is_joined()) {
+            (Some(_), false) => {
+                return Err(FlexaeroError::Invalid {
+                    key: "support".into(),
+                    reason: "holds a joined structure ([[beam]] or [[joint]]); a surface's own                              structure is supported at its root (or pillar_y_m)"
+                        .into(),
+                });
+            }
+            (None, true) => {
+                return Err(FlexaeroError::Invalid {
+                    key: "support".into(),
+                    reason: "is required with [[beam]] or [[joint]]: the joined structure is                              held once (kind = \"clamped\" with component and near_m, or \
+                             kind = \"free\")"
+                        .into(),
+                });
+            }
+            (Some(s), true) => {
+                s.validate("support")?;
+                if let Some(name) = &s.component
+                    && !is_component(name)
+                {
+                    return Err(FlexaeroError::Invalid {
+                        key: "support.component".into(),
+                        reason: format!(
+                            "'{name}' is not a beam or a surface with a structure; the                              components are: {}",
+                            components()
+                        ),
+                    });
+                }
+            }
+            (None, false) => {}
+        }
+        if self.is_joined() {
+            for (k, s) in self.surface.iter().enumerate() {
+                let Some(st) = &s.structure else { continue };
+                if s.symmetric {
+                    return Err(FlexaeroError::Invalid {
+                        key: format!("surface[{k}].symmetric"),
+                        reason: format!(
+                            "surface '{}' is a half-span model, but a joined structure models                              the whole vehicle: set symmetric = false (full span)",
+                            s.name
+                        ),
+                    });
+                }
+                if st.pillar_y_m != 0.0 {
+                    return Err(FlexaeroError::Invalid {
+                        key: format!("surface[{k}].structure.pillar_y_m"),
+                        reason: "a joined structure is held once, by [support]".into(),
+                    });
+                }
+            }
+            if self.aero.kind == AeroKind::Panel {
+                return Err(FlexaeroError::Invalid {
+                    key: "aero.kind".into(),
+                    reason: "a joined structure ([[beam]], [[joint]]) runs with the vortex                              lattice (\"vlm\")"
+                        .into(),
+                });
+            }
         }
         Ok(())
     }

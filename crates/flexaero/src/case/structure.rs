@@ -461,8 +461,14 @@ impl TubeSpar {
             open_closed(0.0, 1.0),
             "(0, 1] m",
         )?;
-        let m = &self.material;
-        let at = format!("{at}.material");
+        self.material.validate(&format!("{at}.material"))
+    }
+}
+
+impl Material {
+    /// Checks every property's range; `at` names the table (e.g. "surface[0].structure.material").
+    pub(crate) fn validate(&self, at: &str) -> Result<(), FlexaeroError> {
+        let m = self;
         check(
             &format!("{at}.youngs_modulus_pa"),
             m.youngs_modulus_pa,

@@ -7,7 +7,9 @@
 //! - [`structure`]: tube spars and composite torsion boxes as beams.
 //! - [`body`]: bodies of revolution, imported surface meshes, the panel method's settings.
 //! - [`flight`]: the flight condition against the standard atmosphere.
+//! - [`assembly`]: the joined vehicle structure (`[[beam]]`, `[[joint]]`, `[support]`).
 
+pub mod assembly;
 pub mod body;
 pub mod flight;
 pub mod structure;
@@ -28,6 +30,7 @@ use crate::FlexaeroError;
 use crate::case::{
     AeroKind, Case, FormFactorMachKind, Reference, Structure, Surface, TransferSpec,
 };
+pub use assembly::{Component, ComponentKind, VehicleStructure, build_vehicle_structure};
 pub use body::{body_reference, build_body, panel_settings};
 pub use flight::{FlightCondition, MAX_MACH};
 pub use structure::{
@@ -56,6 +59,9 @@ pub struct Vehicle {
     pub mountings: Vec<SurfaceMounting>,
     /// The flexible surfaces' structures, in the order of `lattice.flexible`.
     pub structures: Vec<SurfaceStructure>,
+    /// The components of the joined structure (`lattice.joined`), surfaces first; empty when
+    /// each surface's structure stands alone.
+    pub components: Vec<Component>,
     /// Coefficient reference values.
     pub reference: ReferenceValues,
     /// The vortex-lattice configuration: camber meshes of every surface, the beams and
@@ -125,6 +131,15 @@ impl Vehicle {
         spec: &Surface,
         reference: &Reference,
     ) -> Result<(), FlexaeroError> {
+        if self.lattice.joined.is_some() {
+            return Err(FlexaeroError::Invalid {
+                key: "joint".into(),
+                reason: "a design change of a joined vehicle structure rebuilds the case \
+                         (Vehicle::build); update_surface covers surfaces whose structures \
+                         stand alone"
+                    .into(),
+            });
+        }
         if self.panel.is_some() {
             return Err(FlexaeroError::Invalid {
                 key: "aero.kind".into(),
@@ -267,10 +282,16 @@ impl Vehicle {
                 masses,
             });
         }
+        let (joined, components) = if case.is_joined() {
+            let v = build_vehicle_structure(case, &structures)?;
+            (Some(v.joined), v.components)
+        } else {
+            (None, Vec::new())
+        };
         let lattice = AeroelasticConfiguration {
             meshes: surfaces.iter().map(|s| s.mesh.clone()).collect(),
             flexible,
-            joined: None,
+            joined,
         };
         let panel = panel.then(|| {
             let n_surfaces = thick.len();
@@ -303,6 +324,7 @@ impl Vehicle {
             surfaces,
             mountings,
             structures,
+            components,
             reference,
             lattice,
             panel,

@@ -8,7 +8,10 @@
 //! ascending order, mass-normalised. The dense solver ([`NaturalModes::dense`]) serves the
 //! beam models of today's vehicles (a few hundred degrees of freedom each).
 //!
-//! Each flexible surface's structure is its own model until the vehicle joins them into one.
+//! Each flexible surface's structure is its own model, unless the case joins the structures
+//! and beams into one vehicle structure (`[[beam]]`, `[[joint]]`, `[support]`): then the
+//! joined structure is the one model, its rigid joints eliminated
+//! ([`NaturalModes::dense_joined`], and the Lanczos solver on Tᵀ K T, Tᵀ M T).
 //!
 //! Files: `modes.csv` (one row per structure and mode), `modes.json` (mass properties,
 //! frequencies and shapes), `modes.pvd` with one `shapes/mode-SS-NN.vtu` per mode (structure
@@ -22,7 +25,7 @@ use std::fmt::Write as _;
 
 use flexaero_core::Vec3;
 use flexaero_struct::beam::{
-    MassModel, MassProperties, ModeKind, NaturalModes, assemble_mass_dense,
+    DofMap, MassModel, MassProperties, ModeKind, NaturalModes, assemble_mass_dense,
     assemble_stiffness_dense,
 };
 use flexaero_struct::{BeamElementKind, BeamModel, NodalDisplacements, Support};
@@ -49,6 +52,9 @@ pub const ANIMATION_DIR: &str = "animation";
 
 /// The modes study.
 pub struct ModesStudy;
+
+/// The name the modes of a joined vehicle structure go by (`surface` in the files).
+pub const VEHICLE_STRUCTURE: &str = "vehicle";
 
 /// How the structures are held for the modes.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
@@ -217,7 +223,14 @@ fn structure_modes<E: BeamElementKind>(
         ),
         ModeSupport::Free => (Box::new(|_| false), "free–free".to_string()),
     };
-    let n_free = (0..n_dof).filter(|&d| !is_fixed(d)).count();
+    let map =
+        DofMap::new(&beam.nodes, &beam.joints).map_err(|source| FlexaeroError::Structure {
+            surface: surface.into(),
+            source,
+        })?;
+    let n_free = (0..n_dof)
+        .filter(|&d| !is_fixed(d) && !map.is_dependent(d))
+        .count();
     if settings.n_modes > n_free {
         return Err(FlexaeroError::OutOfRange {
             key: key.into(),
@@ -255,8 +268,9 @@ fn structure_modes<E: BeamElementKind>(
         });
         (run.modes, status)
     } else {
-        let modes = NaturalModes::dense(&k, &m, &beam.nodes, is_fixed, settings.n_modes)
-            .map_err(structure_error)?;
+        let modes =
+            NaturalModes::dense_joined(&k, &m, &beam.nodes, &map, is_fixed, settings.n_modes)
+                .map_err(structure_error)?;
         (modes, None)
     };
     let props = MassProperties::from_mass_matrix(&m, &beam.nodes);
@@ -304,7 +318,7 @@ impl Study for ModesStudy {
 
     fn check(&self, case: &Case, settings: &ModesSettings) -> Result<(), FlexaeroError> {
         settings.check(|key| case.study.key(key))?;
-        if !case.surface.iter().any(|s| s.structure.is_some()) {
+        if !case.surface.iter().any(|s| s.structure.is_some()) && case.beam.is_empty() {
             return Err(FlexaeroError::Invalid {
                 key: "surface[*].structure".into(),
                 reason: "a modes study needs at least one surface with a structure".into(),
@@ -321,14 +335,24 @@ impl Study for ModesStudy {
         let case = job.case;
         let vehicle = Vehicle::build(case, job.base_dir)?;
         let key = case.study.key("n_modes");
-        let structures = vehicle
-            .structures
-            .iter()
-            .map(|st| {
-                let s = &case.surface[st.surface];
-                structure_modes(&s.name, &st.beam, &st.masses, s.symmetric, settings, &key)
-            })
-            .collect::<Result<Vec<_>, FlexaeroError>>()?;
+        let structures = match &vehicle.lattice.joined {
+            Some(joined) => vec![structure_modes(
+                VEHICLE_STRUCTURE,
+                &joined.model,
+                &joined.masses,
+                false,
+                settings,
+                &key,
+            )?],
+            None => vehicle
+                .structures
+                .iter()
+                .map(|st| {
+                    let s = &case.surface[st.surface];
+                    structure_modes(&s.name, &st.beam, &st.masses, s.symmetric, settings, &key)
+                })
+                .collect::<Result<Vec<_>, FlexaeroError>>()?,
+        };
         Ok(ModesOutput {
             description: ModesDescription {
                 case: case.case.name.clone(),

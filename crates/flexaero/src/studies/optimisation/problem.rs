@@ -624,6 +624,13 @@ pub(crate) fn design_slots(
             "optimisation supports one lifting surface (with its spar) for now",
         ));
     }
+    if case.is_joined() {
+        return Err(unsupported(
+            "joint",
+            "optimisation supports a surface whose structure stands alone; the adjoint of a \
+             joined vehicle structure ([[beam]], [[joint]]) is not built yet",
+        ));
+    }
     let st = case.surface[0].structure.as_ref().ok_or_else(|| {
         unsupported(
             "surface[0].structure",
