@@ -7,8 +7,14 @@
 //! - [`SurfaceDefinition`] (module [`planform`]): span, chord law ([`ChordLaw`]: linear taper or
 //!   elliptic), sweep, dihedral, B-spline twist and chord scale, mesh density ([`Spacing`]) and
 //!   airfoil of one surface; [`SurfaceDefinition::build`] makes a [`LiftingSurface`].
+//! - [`SectionedDefinition`] (module [`sections`]): a surface in any orientation (fin, V-tail,
+//!   winglet) from two or more [`SectionSpec`]s (leading edge, chord, twist, airfoil);
+//!   [`SectionedDefinition::build`] makes a [`LiftingSurface`] as the planform does.
+//! - [`SurfaceGeometry`] (module [`geometry`]): either definition, with the reference values
+//!   (area, span, mean aerodynamic chord) and builders both kinds share.
 //! - [`LiftingSurface`]: the definition, its [`SurfaceMesh`] on the mean camber surface and one
-//!   [`SpanSection`] (leading edge, chord, twist, t/c) per spanwise mesh column.
+//!   [`SpanSection`] (leading edge, chord, twist, roll φ about x, t/c) per spanwise mesh
+//!   column; [`SpanSection::chord_direction`] and [`SpanSection::up`] give the section frame.
 //! - [`MeshSensitivities`]: exact derivatives of the mesh vertices with respect to the twist and
 //!   chord control points, span, root chord, taper, sweep and dihedral
 //!   ([`SurfaceDefinition::mesh_sensitivities`]).
@@ -28,17 +34,22 @@
 pub mod airfoil;
 pub mod body;
 pub mod error;
+pub mod geometry;
 pub mod mesh;
 pub mod planform;
+pub mod sections;
 pub mod surface_mesh_io;
 pub mod thick_wing;
 
 pub use airfoil::Airfoil;
 pub use body::{BodyOfRevolution, BodyProfile, GertlerHull};
 pub use error::GeomError;
+pub use geometry::SurfaceGeometry;
 pub use mesh::SurfaceMesh;
 pub use planform::{
     ChordLaw, LiftingSurface, MeshSensitivities, Spacing, SpanSection, SurfaceDefinition,
-    chordwise_stations, elliptic_definition, spanwise_stations,
+    chord_direction, chordwise_stations, elliptic_definition, roll_about_x, spanwise_stations,
+    up_direction,
 };
+pub use sections::{SectionSpec, SectionedDefinition};
 pub use surface_mesh_io::{PanelMesh, SpanColumns, WakeEdge};

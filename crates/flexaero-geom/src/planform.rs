@@ -28,7 +28,7 @@ use std::f64::consts::PI;
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
 
-use crate::{Airfoil, GeomError, SurfaceMesh};
+use crate::{Airfoil, GeomError, SurfaceGeometry, SurfaceMesh};
 
 /// Degree of the twist and chord-scale B-splines (cubic, as in OpenAeroStruct), reduced to
 /// n − 1 for fewer than four control points.
@@ -113,15 +113,27 @@ pub struct SurfaceDefinition {
 }
 
 /// One spanwise mesh column of the undeformed surface.
+///
+/// Section frame (global axes): the section plane contains the global x axis and is rolled
+/// by φ about it. With R_x(φ) v = (v_x, cos φ v_y − sin φ v_z, sin φ v_y + cos φ v_z):
+/// spanwise axis ŝ = (0, cos φ, sin φ), chord direction ĉ = R_x(φ)(cos θ, 0, −sin θ) and
+/// section normal ("up") n̂ = R_x(φ)(sin θ, 0, cos θ), θ the twist, a nose-up rotation about
+/// ŝ. Planform-built surfaces have φ = 0 (sheared sections parallel to the x–z plane), for
+/// which these are exactly (cos θ, 0, −sin θ) and (sin θ, 0, cos θ).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpanSection {
     /// The section's (twisted) leading-edge point \[m\], global frame: mesh vertex (0, j).
     pub leading_edge: Vec3,
     /// Chord length c \[m\].
     pub chord: f64,
-    /// Twist θ \[rad\], nose up positive: the chord line points along (cos θ, 0, −sin θ).
+    /// Twist θ \[rad\], nose up positive: a rotation about the spanwise axis ŝ.
     pub twist: f64,
-    /// Spanwise parameter u = |y − y₀|/(b/2) ∈ [0, 1].
+    /// Roll φ \[rad\] of the section plane about the global x axis: 0 for a section parallel
+    /// to the x–z plane (a wing), π/2 for a vertical fin along +z; positive turns +y towards
+    /// +z.
+    pub roll: f64,
+    /// Spanwise parameter u ∈ [0, 1]: |y − y₀|/(b/2) for a planform, the arc-length fraction
+    /// along the leading-edge polyline (projected on the y–z plane) for a sectioned surface.
     pub u: f64,
     /// Maximum thickness-to-chord ratio of the section's airfoil.
     pub thickness_to_chord: f64,
@@ -129,18 +141,52 @@ pub struct SpanSection {
     pub max_thickness_position: f64,
 }
 
+/// R_x(φ) v = (v_x, cos φ v_y − sin φ v_z, sin φ v_y + cos φ v_z): the rotation by the roll
+/// angle φ \[rad\] about the global x axis (exactly v for φ = 0).
+pub fn roll_about_x(roll: f64, v: Vec3) -> Vec3 {
+    let (s, c) = roll.sin_cos();
+    Vec3::new(v.x, c * v.y - s * v.z, s * v.y + c * v.z)
+}
+
+/// The chord direction ĉ = R_x(φ)(cos θ, 0, −sin θ) of a section of twist θ and roll φ \[rad\].
+pub fn chord_direction(twist: f64, roll: f64) -> Vec3 {
+    roll_about_x(roll, Vec3::new(twist.cos(), 0.0, -twist.sin()))
+}
+
+/// The section normal n̂ = R_x(φ)(sin θ, 0, cos θ) of a section of twist θ and roll φ \[rad\]:
+/// "up" of the upright section, normal to the chord and to the spanwise axis.
+pub fn up_direction(twist: f64, roll: f64) -> Vec3 {
+    roll_about_x(roll, Vec3::new(twist.sin(), 0.0, twist.cos()))
+}
+
 impl SpanSection {
-    /// The point of the chord line at chord fraction ξ: leading_edge + ξ c (cos θ, 0, −sin θ).
+    /// The chord direction ĉ = R_x(φ)(cos θ, 0, −sin θ) (unit vector, leading to trailing edge).
+    pub fn chord_direction(&self) -> Vec3 {
+        chord_direction(self.twist, self.roll)
+    }
+
+    /// The section normal n̂ = R_x(φ)(sin θ, 0, cos θ) (unit vector, "up" of the section).
+    pub fn up(&self) -> Vec3 {
+        up_direction(self.twist, self.roll)
+    }
+
+    /// The spanwise axis ŝ = (0, cos φ, sin φ) of the section plane's normal.
+    pub fn span_direction(&self) -> Vec3 {
+        let (s, c) = self.roll.sin_cos();
+        Vec3::new(0.0, c, s)
+    }
+
+    /// The point of the chord line at chord fraction ξ: leading_edge + ξ c ĉ.
     pub fn chord_point(&self, xi: f64) -> Vec3 {
-        self.leading_edge + xi * self.chord * Vec3::new(self.twist.cos(), 0.0, -self.twist.sin())
+        self.leading_edge + xi * self.chord * self.chord_direction()
     }
 }
 
 /// A built lifting surface: its definition, camber-surface mesh and spanwise sections.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LiftingSurface {
-    /// The definition it was built from.
-    pub definition: SurfaceDefinition,
+    /// The definition it was built from: a planform or a list of sections.
+    pub definition: SurfaceGeometry,
     /// The mesh on the mean camber surface (see [`SurfaceMesh`] for the indexing).
     pub mesh: SurfaceMesh,
     /// One section per spanwise mesh column j, in the order of the columns.
@@ -445,13 +491,14 @@ impl SurfaceDefinition {
                 leading_edge: vertices[j],
                 chord: c,
                 twist: theta,
+                roll: 0.0,
                 u,
                 thickness_to_chord: self.airfoil.thickness_to_chord(),
                 max_thickness_position: self.airfoil.max_thickness_position(),
             });
         }
         Ok(LiftingSurface {
-            definition: self.clone(),
+            definition: SurfaceGeometry::Planform(self.clone()),
             mesh: SurfaceMesh {
                 name: self.name.clone(),
                 vertices,

@@ -1,9 +1,10 @@
-//! Thick lifting surfaces for the panel method, built from the same [`SurfaceDefinition`] as the
-//! vortex-lattice camber mesh, so that one case can switch between the two models.
+//! Thick lifting surfaces for the panel method, built from the same [`SurfaceDefinition`] (or
+//! [`SectionedDefinition`]) as the vortex-lattice camber mesh, so that one case can switch between the two models.
 //!
 //! At every mesh vertex (i, j) of [`SurfaceDefinition::build`] (camber point v_ij at chord
 //! fraction ξ_i of a section of chord c_j and twist θ_j) the upper and lower surface points are
-//! v_ij ± ½ t̃(ξ_i) c_j ẑ'_j, with ẑ'_j = (sin θ_j, 0, cos θ_j) the section's normal to the chord
+//! v_ij ± ½ t̃(ξ_i) c_j ẑ'_j, with ẑ'_j = R_x(φ_j)(sin θ_j, 0, cos θ_j) the section's normal to the
+//! chord ([`crate::SpanSection::up`]; (sin θ_j, 0, cos θ_j) for the sheared sections of a planform)
 //! (the camber ± half-thickness construction of thin-airfoil practice; Abbott & von Doenhoff,
 //! *Theory of Wing Sections*, 1959, §6.2 lay the thickness normal to the mean line, which differs
 //! by O(t·dz_c/dx)). The mean of the two surfaces is exactly the camber mesh.
@@ -13,7 +14,19 @@
 use flexaero_core::Vec3;
 
 use crate::surface_mesh_io::{PanelMesh, SpanColumns, WakeEdge};
-use crate::{GeomError, SurfaceDefinition, chordwise_stations};
+use crate::{
+    Airfoil, GeomError, LiftingSurface, SectionedDefinition, SurfaceDefinition,
+    chordwise_stations,
+};
+
+/// ½ t̃(ξ_i) = ½ max(t(ξ_i) − ξ_i t(1), 0) per unit chord at the chordwise stations `xi`: the
+/// half thickness of `airfoil` with its trailing edge closed.
+pub(crate) fn closed_half_thickness(airfoil: &Airfoil, xi: &[f64]) -> Vec<f64> {
+    let t_te = airfoil.thickness(1.0);
+    xi.iter()
+        .map(|&x| 0.5 * (airfoil.thickness(x) - x * t_te).max(0.0))
+        .collect()
+}
 
 impl SurfaceDefinition {
     /// The closed thick surface of this definition (see the module doc): a structured grid of
@@ -24,36 +37,61 @@ impl SurfaceDefinition {
     /// trailing edge. Errors: those of [`SurfaceDefinition::validate`].
     pub fn build_thick(&self) -> Result<PanelMesh, GeomError> {
         let surface = self.build()?;
-        let nc = self.n_chord_nodes;
-        let ns = self.n_span_nodes;
-        let xi = chordwise_stations(nc, self.chord_spacing);
-        let t_te = self.airfoil.thickness(1.0);
-        let half_t: Vec<f64> = xi
-            .iter()
-            .map(|&x| 0.5 * (self.airfoil.thickness(x) - x * t_te).max(0.0))
-            .collect();
-        let n_rows = 2 * nc - 1;
-        let le_row = nc - 1;
-        let mut nodes = vec![Vec3::zeros(); n_rows * ns];
-        for (j, sec) in surface.sections.iter().enumerate() {
-            let (s, c) = sec.twist.sin_cos();
-            let zhat = Vec3::new(s, 0.0, c) * sec.chord;
-            for r in 0..n_rows {
-                let (i, sign) = if r < le_row {
-                    (le_row - r, -1.0)
-                } else {
-                    (r - le_row, 1.0)
-                };
-                let v = surface.mesh.vertex(i, j);
-                let p = if i == 0 {
-                    v
-                } else {
-                    v + zhat * (sign * half_t[i])
-                };
-                // Keep root nodes of a half model exactly on the symmetry plane.
-                nodes[r * ns + j] = Vec3::new(p.x, v.y, p.z);
-            }
+        let xi = chordwise_stations(self.n_chord_nodes, self.chord_spacing);
+        let half_t = closed_half_thickness(&self.airfoil, &xi);
+        thick_surface(&surface, |i, _| half_t[i], !self.symmetric)
+    }
+}
+
+impl SectionedDefinition {
+    /// The closed thick surface of this definition, built as
+    /// [`SurfaceDefinition::build_thick`] with the thickness laid off along each column's
+    /// section normal n̂ = R_x(φ)(sin θ, 0, cos θ) and t̃ interpolated between the two airfoils
+    /// of the column's segment; the first section gets a cap unless it is the root of a
+    /// symmetric surface on y = 0. Errors: those of [`SectionedDefinition::validate`].
+    pub fn build_thick(&self) -> Result<PanelMesh, GeomError> {
+        let surface = self.build()?;
+        let half_t = self.half_thickness();
+        let ns = surface.mesh.n_span_nodes;
+        let root_on_plane = self.symmetric
+            && (0..surface.mesh.n_chord_nodes).all(|i| surface.mesh.vertex(i, 0).y == 0.0);
+        thick_surface(&surface, |i, j| half_t[i * ns + j], !root_on_plane)
+    }
+}
+
+/// The thick panel mesh around the camber mesh of `surface`: node (r, j) at
+/// v_ij ± ½ t̃_ij c_j n̂_j (`half_t(i, j)` = ½ t̃ per unit chord), tip cap at the last column
+/// and, with `cap_root`, at the first.
+fn thick_surface(
+    surface: &LiftingSurface,
+    half_t: impl Fn(usize, usize) -> f64,
+    cap_root: bool,
+) -> Result<PanelMesh, GeomError> {
+    let nc = surface.mesh.n_chord_nodes;
+    let ns = surface.mesh.n_span_nodes;
+    let n_rows = 2 * nc - 1;
+    let le_row = nc - 1;
+    let mut nodes = vec![Vec3::zeros(); n_rows * ns];
+    for (j, sec) in surface.sections.iter().enumerate() {
+        let zhat = sec.up() * sec.chord;
+        for r in 0..n_rows {
+            let (i, sign) = if r < le_row {
+                (le_row - r, -1.0)
+            } else {
+                (r - le_row, 1.0)
+            };
+            let v = surface.mesh.vertex(i, j);
+            let p = if i == 0 {
+                v
+            } else {
+                v + zhat * (sign * half_t(i, j))
+            };
+            // Sheared sections (φ = 0) keep y exactly, so the root nodes of a half model stay
+            // on the symmetry plane.
+            let y = if sec.roll == 0.0 { v.y } else { p.y };
+            nodes[r * ns + j] = Vec3::new(p.x, y, p.z);
         }
+    }
         let node = |r: usize, j: usize| r * ns + j;
         let nsp = ns - 1;
         let n_around = n_rows - 1;
@@ -90,7 +128,7 @@ impl SurfaceDefinition {
             }
         };
         cap(ns - 1, true, &mut panels);
-        if !self.symmetric {
+        if cap_root {
             cap(0, false, &mut panels);
         }
         let top = n_rows - 1;
@@ -103,11 +141,11 @@ impl SurfaceDefinition {
             })
             .collect();
         let mesh = PanelMesh {
-            name: self.name.clone(),
+            name: surface.mesh.name.clone(),
             nodes,
             panels,
             wake_edges,
-            symmetric: self.symmetric,
+            symmetric: surface.mesh.symmetric,
             span_columns: Some(SpanColumns {
                 n_chordwise: n_around,
                 n_span: nsp,
@@ -115,9 +153,8 @@ impl SurfaceDefinition {
                 trailing_edge_nodes: (0..ns).map(|j| node(top, j)).collect(),
             }),
         };
-        mesh.validate()?;
-        Ok(mesh)
-    }
+    mesh.validate()?;
+    Ok(mesh)
 }
 
 /// The camber mesh of a thick wing built by [`SurfaceDefinition::build_thick`] (deformed or

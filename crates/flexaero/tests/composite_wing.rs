@@ -73,7 +73,7 @@ fn upright_box_wing(v: [f64; 4]) -> Case {
     let mut case = f1_case();
     let s = &mut case.surface[0];
     s.inverted = false;
-    s.twist_deg = vec![0.0];
+    s.twist_deg = Some(vec![0.0]);
     let st = structure(&mut case);
     st.include_weight = false;
     // Clamped at the root (not at the shipped case's pillars): the closed forms below are
@@ -96,7 +96,7 @@ fn lamination_parameters(angles_deg: &[f64]) -> [f64; 4] {
 fn shipped_f1_case_is_an_inverted_composite_box_making_downforce() {
     let case = f1_case();
     let s = &case.surface[0];
-    assert_eq!((s.span_m, s.root_chord_m, s.taper), (1.0, 0.2, 1.0));
+    assert_eq!((s.span_m, s.root_chord_m, s.taper()), (Some(1.0), Some(0.2), 1.0));
     assert!(s.inverted && s.symmetric);
     let st = s.structure.as_ref().unwrap();
     assert_eq!(st.kind(), StructureKind::CompositeBox);
@@ -334,7 +334,7 @@ fn inverted_wing_is_the_mirror_image_of_the_upright_wing() {
     let v = lamination_parameters(&[30.0, 30.0]);
     let mut upright = upright_box_wing(v);
     upright.flight.alpha_deg = 0.0;
-    upright.surface[0].twist_deg = vec![10.0];
+    upright.surface[0].twist_deg = Some(vec![10.0]);
     let mut inverted = upright.clone();
     inverted.surface[0].inverted = true;
     let up = run_static(&build(&upright)).unwrap().summary;
@@ -412,7 +412,7 @@ fn composite_box_mass_is_the_wall_and_core_mass() {
     );
     // Box width (0.55 − 0.15) c; height from the S1223's thickness at the spars less a skin.
     assert!(rel(b.width, 0.4 * 0.2) < 1e-12);
-    let airfoil = &model.vehicle.surfaces[0].definition.airfoil;
+    let airfoil = model.vehicle.surfaces[0].definition.common_airfoil().unwrap();
     let h = 0.5 * (airfoil.thickness(0.15) + airfoil.thickness(0.55)) * 0.2 - t;
     assert!(rel(b.height, h) < 1e-12);
 }

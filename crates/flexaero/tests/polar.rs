@@ -116,9 +116,9 @@ fn ar20_wing(taper: f64, naca4: &str, n_chord_nodes: usize) -> Case {
     let mut case = Case::default_case();
     case.case.name = format!("ar20-{taper}-{n_chord_nodes}");
     let s = &mut case.surface[0];
-    s.span_m = 16.0;
-    s.root_chord_m = 2.0 * 16.0 / (20.0 * (1.0 + taper));
-    s.taper = taper;
+    s.span_m = Some(16.0);
+    s.root_chord_m = Some(2.0 * 16.0 / (20.0 * (1.0 + taper)));
+    s.taper = Some(taper);
     s.airfoil = flexaero::case::AirfoilSpec::Naca4(naca4.into());
     s.n_span_nodes = 41;
     s.n_chord_nodes = n_chord_nodes;
@@ -148,7 +148,8 @@ fn the_zero_lift_angle_converges_to_thin_airfoil_theory() {
     let vehicle = flexaero::Vehicle::build(&ar20_wing(1.0, "2412", 13), Path::new(".")).unwrap();
     let alpha_l0 = vehicle.surfaces[0]
         .definition
-        .airfoil
+        .common_airfoil()
+        .unwrap()
         .zero_lift_angle()
         .to_degrees();
     let fits: Vec<_> = [13, 25, 49]

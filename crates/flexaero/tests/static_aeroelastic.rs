@@ -129,7 +129,7 @@ fn soft_wing() -> Case {
     case.case.name = "soft".into();
     let s = &mut case.surface[0];
     s.airfoil = flexaero::case::AirfoilSpec::Naca4("0012".into());
-    s.span_m = 10.0;
+    s.span_m = Some(10.0);
     s.n_span_nodes = 9;
     s.n_chord_nodes = 3;
     let st = s.structure.as_mut().unwrap();

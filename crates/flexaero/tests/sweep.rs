@@ -84,7 +84,7 @@ fn both_index_spellings_set_the_same_value_and_validate() {
     let a = set_case_value(&case, "surface[0].span_m", &v).unwrap();
     let b = set_case_value(&case, "surface.0.span_m", &v).unwrap();
     assert_eq!(a, b);
-    assert_eq!(a.surface[0].span_m, 12.0);
+    assert_eq!(a.surface[0].span_m, Some(12.0));
     // An integer key takes a whole float from a range.
     let n = set_case_value(&case, "surface[0].n_span_nodes", &toml::Value::Float(11.0)).unwrap();
     assert_eq!(n.surface[0].n_span_nodes, 11);

@@ -323,7 +323,7 @@ fn reduce_parts(
     let mut end_failures = Vec::new();
     let mut composite = false;
     for (k, st) in vehicle.structures.iter().enumerate() {
-        let symmetric = vehicle.surfaces[st.surface].definition.symmetric;
+        let symmetric = vehicle.surfaces[st.surface].definition.symmetric();
         let halves = if symmetric { 2.0 } else { 1.0 };
         // Mass from the beam's sections: tube ρ A, or the box walls and core.
         structural_mass += halves * st.beam.mass();
@@ -343,7 +343,7 @@ fn reduce_parts(
                 tube_stresses.push(None);
                 box_element_failure(&st.beam, boxes, strengths, u)
                     .map_err(|source| FlexaeroError::Structure {
-                        surface: vehicle.surfaces[st.surface].definition.name.clone(),
+                        surface: vehicle.surfaces[st.surface].definition.name().to_string(),
                         source,
                     })?
                     .iter()
@@ -387,7 +387,7 @@ fn reduce_parts(
         let structure = vehicle.structures.iter().position(|s| s.surface == k);
         for (j, strip) in strips.iter().enumerate() {
             let mut row = SpanwiseRow {
-                surface: surface.definition.name.clone(),
+                surface: surface.definition.name().to_string(),
                 y_m: strip.y,
                 chord_m: strip.chord,
                 cl: strip.cl,

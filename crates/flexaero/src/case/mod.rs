@@ -35,7 +35,7 @@ pub use structure::{
     Spar, SparWeb, Structure, StructureKind, TransferSpec, TubeSpar, in_plane_parameters,
 };
 pub use study::{DEFAULT_STUDY, StudyTable};
-pub use surface::{AirfoilSpec, SpacingKind, Surface};
+pub use surface::{AirfoilSpec, DEFAULT_TAPER, SectionCase, SpacingKind, Surface};
 
 /// One flexaero case: the vehicle (lifting surfaces, bodies, structures), the flight
 /// condition, the aerodynamic model, the coupling and the study to run.

@@ -48,18 +48,26 @@ impl PointMassCase {
     }
 }
 
-/// A point mass attached to the beam node nearest to a spanwise station
-/// (`[[surface.structure.point_mass]]`): an engine, payload, ballast. On a half-span model
-/// (`symmetric = true`) it sits on the modelled half, and its mirror image on the other.
+/// A point mass attached to the beam node nearest to a spanwise station `y_m` or to a point
+/// `position_m` (exactly one of the two; `[[surface.structure.point_mass]]`): an engine,
+/// payload, ballast, a mass on a fin. On a half-span model (`symmetric = true`) it sits on the
+/// modelled half, and its mirror image on the other.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct PointMassCase {
     /// A name for messages and reports (e.g. "engine").
     #[serde(default)]
     pub name: String,
-    /// Spanwise station y [m] of the beam node it is attached to (the node nearest to it),
-    /// global y, within the surface's span.
-    pub y_m: f64,
+    /// Spanwise station y [m] of the beam node it is attached to (the node nearest to it in
+    /// y), global y, within the surface's span, [-1e4, 1e4]. Exactly one of `y_m` and
+    /// `position_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y_m: Option<f64>,
+    /// A point [x, y, z] [m], global frame, each in [-1e4, 1e4]: the mass is attached to the
+    /// beam node nearest to it (e.g. on a vertical fin, where y does not pick a node).
+    /// Exactly one of `y_m` and `position_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<[f64; 3]>,
     /// Mass [kg], [0, 1e7].
     pub mass_kg: f64,
     /// Its centre of gravity relative to that node [m], global axes, each |component| ≤ 1e3.
@@ -411,7 +419,33 @@ impl Structure {
         for (i, p) in self.point_mass.iter().enumerate() {
             let key = |k: &str| format!("{at}.point_mass[{i}].{k}");
             check(&key("mass_kg"), p.mass_kg, closed(0.0, 1e7), "[0, 1e7] kg")?;
-            check(&key("y_m"), p.y_m, closed(-1e4, 1e4), "[-1e4, 1e4] m")?;
+            match (p.y_m, p.position_m) {
+                (Some(y), None) => check(&key("y_m"), y, closed(-1e4, 1e4), "[-1e4, 1e4] m")?,
+                (None, Some(position)) => {
+                    for (c, v) in position.iter().enumerate() {
+                        check(
+                            &format!("{}[{c}]", key("position_m")),
+                            *v,
+                            closed(-1e4, 1e4),
+                            "[-1e4, 1e4] m",
+                        )?;
+                    }
+                }
+                (Some(_), Some(_)) => {
+                    return Err(FlexaeroError::Invalid {
+                        key: key("position_m"),
+                        reason: "is given together with y_m; give exactly one of the two".into(),
+                    });
+                }
+                (None, None) => {
+                    return Err(FlexaeroError::Invalid {
+                        key: key("y_m"),
+                        reason: "is missing: give the spanwise station y_m or the point \
+                                 position_m"
+                            .into(),
+                    });
+                }
+            }
             for (c, v) in p.offset_m.iter().enumerate() {
                 check(
                     &format!("{}[{c}]", key("offset_m")),

@@ -3,7 +3,7 @@
 //! method and the reference values. The flight condition ([`FlightCondition`]) is separate:
 //! it is passed to every analysis.
 //!
-//! - [`surface`]: airfoils, planform definitions and the built geometry.
+//! - [`surface`]: airfoils, planform or sectioned definitions and the built geometry.
 //! - [`structure`]: tube spars and composite torsion boxes as beams.
 //! - [`body`]: bodies of revolution, imported surface meshes, the panel method's settings.
 //! - [`flight`]: the flight condition against the standard atmosphere.
@@ -21,7 +21,7 @@ use flexaero_aero::viscous::{FormFactorMach, MeshViscousDrag, SkinFriction, Stri
 use flexaero_core::Vec3;
 use flexaero_couple::transfer::{SurfaceTransfer, TransferKind};
 use flexaero_couple::{AeroelasticConfiguration, FlexibleSurface, PanelWingTransfer};
-use flexaero_geom::{BodyOfRevolution, LiftingSurface, PanelMesh, SurfaceDefinition, SurfaceMesh};
+use flexaero_geom::{BodyOfRevolution, LiftingSurface, PanelMesh, SurfaceGeometry, SurfaceMesh};
 use flexaero_struct::{NodalLoads, SectionBeamElement};
 
 use crate::FlexaeroError;
@@ -110,7 +110,7 @@ impl Vehicle {
         )?))
     }
 
-    /// Rebuilds surface `k` in place from a new planform `definition` (the airfoil it
+    /// Rebuilds surface `k` in place from a new `definition` (a planform or sections; the airfoil it
     /// carries is reused: no file is read) and the case surface `spec` (its structure's
     /// parameters, e.g. wall thicknesses): the geometry with the surface's mounting, the
     /// lattice mesh, the beam and transfer of its structure, and the reference values the case
@@ -121,7 +121,7 @@ impl Vehicle {
     pub fn update_surface(
         &mut self,
         k: usize,
-        definition: SurfaceDefinition,
+        definition: impl Into<SurfaceGeometry>,
         spec: &Surface,
         reference: &Reference,
     ) -> Result<(), FlexaeroError> {
@@ -143,7 +143,7 @@ impl Vehicle {
                     reason: "is absent, but the vehicle's surface is flexible".into(),
                 })?;
             let structure = build_structure(spec, &geometry)?;
-            let kind = transfer_kind(spec, st);
+            let kind = transfer_kind(spec, st, &geometry);
             let flexible = &mut self.lattice.flexible[f];
             flexible.transfer = kind.build(&geometry.mesh, &structure.beam.nodes)?;
             flexible.beam = structure.beam.clone();
@@ -158,7 +158,7 @@ impl Vehicle {
             let d = &geometry.definition;
             self.reference.area = reference.area_m2.unwrap_or(d.planform_area());
             self.reference.chord = reference.chord_m.unwrap_or(d.mean_aerodynamic_chord());
-            self.reference.span = reference.span_m.unwrap_or(d.span);
+            self.reference.span = reference.span_m.unwrap_or(d.span());
         }
         self.surfaces[k] = geometry;
         Ok(())
@@ -192,7 +192,7 @@ impl Vehicle {
             Some(s) => (
                 s.definition.planform_area(),
                 s.definition.mean_aerodynamic_chord(),
-                s.definition.span,
+                s.definition.span(),
             ),
             None => body_reference(&bodies[0].1),
         };
@@ -218,7 +218,7 @@ impl Vehicle {
                     s.definition
                         .build_thick()
                         .map_err(|source| FlexaeroError::Geometry {
-                            surface: s.definition.name.clone(),
+                            surface: s.definition.name().to_string(),
                             source,
                         })
                 })
@@ -233,7 +233,7 @@ impl Vehicle {
             let Some(st) = &spec.structure else { continue };
             let structure = build_structure(spec, geometry)?;
             let beam = structure.beam.clone();
-            let kind = transfer_kind(spec, st);
+            let kind = transfer_kind(spec, st, geometry);
             let transfer = kind.build(&geometry.mesh, &beam.nodes)?;
             if panel {
                 let transfer = match kind {
@@ -310,13 +310,14 @@ impl Vehicle {
 }
 
 /// The transfer scheme of a structural surface (`structure.transfer`, the RBF support radius
-/// defaulting to [`DEFAULT_RBF_SUPPORT_SPANS`] modelled spans).
-fn transfer_kind(spec: &Surface, st: &Structure) -> TransferKind {
+/// defaulting to [`DEFAULT_RBF_SUPPORT_SPANS`] modelled spans: half the built geometry's span
+/// when symmetric, all of it otherwise).
+fn transfer_kind(spec: &Surface, st: &Structure, geometry: &LiftingSurface) -> TransferKind {
     match st.transfer {
         TransferSpec::RigidLink => TransferKind::RigidLink,
         TransferSpec::Rbf => TransferKind::Rbf {
             support_radius_m: st.rbf_support_radius_m.unwrap_or_else(|| {
-                let extent = if spec.symmetric { 0.5 } else { 1.0 } * spec.span_m;
+                let extent = if spec.symmetric { 0.5 } else { 1.0 } * geometry.definition.span();
                 DEFAULT_RBF_SUPPORT_SPANS * extent
             }),
         },

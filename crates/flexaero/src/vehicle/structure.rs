@@ -6,7 +6,7 @@
 use flexaero_core::Vec3;
 use flexaero_core::bspline::BSpline;
 use flexaero_couple::adjoint::SparLine;
-use flexaero_geom::LiftingSurface;
+use flexaero_geom::{LiftingSurface, chord_direction, up_direction};
 use flexaero_struct::box_beam::{
     BoxBeamSection, BoxStrength, FoamCore, WallLaminate, WallStrength,
 };
@@ -93,7 +93,7 @@ pub fn build_structure(
         }
         Spar::CompositeBox(spec) => {
             let (beam, boxes) = build_box_beam(s, st, spec, geometry)?;
-            let y_root = s.origin_m[1];
+            let y_root = left_half_root(s);
             let strengths = (0..boxes.len())
                 .map(|e| box_strength(spec, on_left_half(&beam.nodes, e, y_root)))
                 .collect();
@@ -110,8 +110,9 @@ pub fn build_structure(
     })
 }
 
-/// The structure's point masses, each on the beam node nearest to its station, and its
-/// non-structural mass on every element. A station outside the beam's spanwise extent is an
+/// The structure's point masses, each on the beam node nearest to its station — the
+/// spanwise station `y_m` (nearest in y) or the point `position_m` (nearest in distance) — and
+/// its non-structural mass on every element. A `y_m` outside the beam's spanwise extent is an
 /// error naming the key.
 fn mass_model<E: flexaero_struct::BeamElementKind>(
     s: &Surface,
@@ -126,20 +127,39 @@ fn mass_model<E: flexaero_struct::BeamElementKind>(
         });
     let mut point_masses = Vec::with_capacity(st.point_mass.len());
     for (i, p) in st.point_mass.iter().enumerate() {
-        let slack = 1e-9 * (hi - lo).max(1.0);
-        if !(p.y_m >= lo - slack && p.y_m <= hi + slack) {
-            return Err(FlexaeroError::OutOfRange {
-                key: format!("surface '{}' structure.point_mass[{i}].y_m", s.name),
-                value: p.y_m,
-                range: format!("[{lo}, {hi}] m (the beam's spanwise extent)"),
-            });
-        }
-        let node = beam
-            .nodes
-            .iter()
-            .enumerate()
-            .min_by(|(_, a), (_, b)| (a.y - p.y_m).abs().total_cmp(&(b.y - p.y_m).abs()))
-            .map_or(0, |(n, _)| n);
+        let key = format!("surface '{}' structure.point_mass[{i}]", s.name);
+        let nearest = |distance: &dyn Fn(&Vec3) -> f64| {
+            beam.nodes
+                .iter()
+                .enumerate()
+                .min_by(|(_, a), (_, b)| distance(a).total_cmp(&distance(b)))
+                .map_or(0, |(n, _)| n)
+        };
+        let node = match (p.y_m, p.position_m) {
+            (Some(y), None) => {
+                let slack = 1e-9 * (hi - lo).max(1.0);
+                if !(y >= lo - slack && y <= hi + slack) {
+                    return Err(FlexaeroError::OutOfRange {
+                        key: format!("{key}.y_m"),
+                        value: y,
+                        range: format!("[{lo}, {hi}] m (the beam's spanwise extent)"),
+                    });
+                }
+                nearest(&|a: &Vec3| (a.y - y).abs())
+            }
+            (None, Some(position)) => {
+                let at = Vec3::from(position);
+                nearest(&|a: &Vec3| (a - at).norm())
+            }
+            _ => {
+                return Err(FlexaeroError::Invalid {
+                    key: format!("{key}.y_m"),
+                    reason: "give exactly one of y_m (a spanwise station) and position_m (a \
+                             point; the nearest beam node)"
+                        .into(),
+                });
+            }
+        };
         point_masses.push(PointMass {
             node,
             mass: p.mass_kg,
@@ -184,9 +204,13 @@ fn structure_of(s: &Surface) -> Result<&Structure, FlexaeroError> {
 }
 
 /// The beam's support: a half span clamped at its root node (y = 0), or held at the pillar
-/// node nearest to |y| = `pillar_y_m` with the symmetry conditions at the root; a full span
-/// clamped at its centre node.
+/// node nearest to |y| = `pillar_y_m` with the symmetry conditions at the root; a full-span
+/// planform clamped at its centre node; a non-symmetric sectioned surface (a fin) clamped at
+/// its first section's node (node 0, the fin root).
 fn support_of(s: &Surface, st: &Structure, nodes: &[Vec3]) -> Support {
+    if !s.symmetric && s.is_sectioned() {
+        return Support::Clamped { node: 0 };
+    }
     if !s.symmetric {
         // Clamped at the centre node: under the symmetric loads of a symmetric flight
         // condition the same deformation as a half span clamped at its root (a free vehicle
@@ -214,7 +238,8 @@ fn support_of(s: &Surface, st: &Structure, nodes: &[Vec3]) -> Support {
 
 /// The tubular spar of a surface: a node on the spar line of every mesh column, outer radius
 /// (t/c)·c̄/2 with c̄ the element's mean column chord, wall thickness from its B-spline at the
-/// element midpoint; clamped at the root (half span) or supported at y = 0 (full span). The
+/// element midpoint, element orientation (local y) along the chord ĉ = R_x(φ̄)(cos θ̄, 0, −sin θ̄)
+/// at the mean twist θ̄ and roll φ̄ of its two sections; supported as [`support_of`]. The
 /// nodes and chords are those of the camber mesh through the spar line of
 /// [`flexaero_couple::adjoint::SparLine`] (node x_j = (1 − ξ) L_j + ξ T_j, chord |T_j − L_j|
 /// of column j's leading- and trailing-edge vertices), the same functions the coupled adjoint
@@ -256,6 +281,7 @@ pub fn build_tube_beam(
             let (a, b) = (&sections[e], &sections[e + 1]);
             let u_mid = 0.5 * (a.u + b.u);
             let twist = 0.5 * (a.twist + b.twist);
+            let roll = 0.5 * (a.roll + b.roll);
             BeamElement {
                 nodes: [e, e + 1],
                 section: TubeSection {
@@ -263,7 +289,7 @@ pub fn build_tube_beam(
                     wall_thickness: thickness.evaluate(&tube.wall_thickness_m, u_mid),
                 },
                 material,
-                orientation: Vec3::new(twist.cos(), 0.0, -twist.sin()),
+                orientation: chord_direction(twist, roll),
             }
         })
         .collect();
@@ -376,14 +402,29 @@ fn skin_wall(ply: Option<&PlyCase>, skin: &SkinLaminate, left: bool) -> WallLami
 }
 
 /// Whether element `e` (nodes `e`, `e + 1`) lies on the left half of a full-span model: its
-/// midpoint at y < `y_root`, where the skins are mirror images of the right half's.
-fn on_left_half(nodes: &[Vec3], e: usize, y_root: f64) -> bool {
-    0.5 * (nodes[e].y + nodes[e + 1].y) < y_root
+/// midpoint at y < `y_root`, where the skins are mirror images of the right half's; `None`:
+/// the surface has no left half.
+fn on_left_half(nodes: &[Vec3], e: usize, y_root: Option<f64>) -> bool {
+    y_root.is_some_and(|y0| 0.5 * (nodes[e].y + nodes[e + 1].y) < y0)
+}
+
+/// The y of the plane dividing a surface's left half from its right (see [`on_left_half`]):
+/// a planform's root, `origin_m[1]`; y = 0 for a sectioned surface with a section at y < 0;
+/// `None` for a sectioned surface with none (a fin or a half surface has no left half).
+fn left_half_root(s: &Surface) -> Option<f64> {
+    if s.is_sectioned() {
+        s.section
+            .iter()
+            .any(|sec| sec.leading_edge_m[1] < 0.0)
+            .then_some(0.0)
+    } else {
+        Some(s.origin_m()[1])
+    }
 }
 
 /// The composite torsion-box beam of a surface (`kind = "composite-box"`).
 ///
-/// Per element (mean chord c̄ and twist θ of its two mesh columns): a CAS box
+/// Per element (mean chord c̄, twist θ̄ and roll φ̄ of its two mesh columns): a CAS box
 /// ([`BoxBeamSection::cas`], Berdichevsky, Armanios & Badir 1992) of width
 /// b = (x_r − x_f) c̄ between the spar webs at the front and rear chord fractions x_f, x_r
 /// and height h = `box_height_to_chord` c̄, or by default h = c̄ (t(x_f) + t(x_r))/2 − t_skin
@@ -393,15 +434,17 @@ fn on_left_half(nodes: &[Vec3], e: usize, y_root: f64) -> bool {
 /// core.
 ///
 /// Beam axis: the box centre, at x_m = (x_f + x_r)/2 on the mean camber line,
-/// leading_edge + x_m c (cos θ, 0, −sin θ) ± z_c(x_m) c (sin θ, 0, cos θ) (− for an inverted
-/// surface, whose section is mirrored). The box has equal front and rear webs and top and
+/// leading_edge + x_m c ĉ ± z_c(x_m) c n̂ with the section frame ĉ = R_x(φ)(cos θ, 0, −sin θ),
+/// n̂ = R_x(φ)(sin θ, 0, cos θ) ([`flexaero_geom::SpanSection::up`]; φ = 0 for a planform)
+/// (− for an inverted surface, whose section is mirrored). A sectioned surface needs one
+/// airfoil on every section. The box has equal front and rear webs and top and
 /// bottom skins of equal axial stiffness, so its centre is the tension centre (no
 /// extension–bending coupling) and, by double symmetry of the uncoupled box, the shear
 /// centre; the classical 4×4 section model has no transverse shear, and the rigid links
 /// of the transfer carry the aerodynamic moment about this axis.
 ///
-/// Element frame: orientation (sin θ, 0, cos θ), the section's normal, so local z is "up"
-/// of the upright section and local y points to the leading edge, the frames of
+/// Element frame: orientation R_x(φ̄)(sin θ̄, 0, cos θ̄), the section's normal at the mean twist
+/// θ̄ and mean roll φ̄ of the element's two sections, so local z is "up" of the upright section and local y points to the leading edge, the frames of
 /// [`flexaero_struct::box_beam`]. A mirrored (inverted) CAS box is the same box (the top view of
 /// the fibres does not change), so an inverted wing under downforce twists nose up (wash-out)
 /// with V2 > 0 where the upright wing under lift twists nose down.
@@ -416,15 +459,22 @@ pub fn build_box_beam(
     let xr = st.rear_spar_chord_fraction;
     let skin = &st.skin;
     let ply = st.ply.as_ref();
-    let airfoil = &geometry.definition.airfoil;
+    let airfoil = geometry
+        .definition
+        .common_airfoil()
+        .ok_or_else(|| FlexaeroError::Invalid {
+            key: format!("surface '{}' section[].airfoil", s.name),
+            reason: "differs between sections; a composite box needs one airfoil for the whole \
+                     surface (its thickness sets the box height)"
+                .into(),
+        })?;
     let xm = 0.5 * (xf + xr);
     let camber_sign = if s.inverted { -1.0 } else { 1.0 };
     let sections = &geometry.sections;
     let nodes: Vec<Vec3> = sections
         .iter()
         .map(|sec| {
-            let up = Vec3::new(sec.twist.sin(), 0.0, sec.twist.cos());
-            sec.chord_point(xm) + camber_sign * airfoil.camber(xm) * sec.chord * up
+            sec.chord_point(xm) + camber_sign * airfoil.camber(xm) * sec.chord * sec.up()
         })
         .collect();
     let t_skin = skin.n_plies as f64 * skin.ply_thickness_m;
@@ -464,13 +514,14 @@ pub fn build_box_beam(
         shear_modulus: c.shear_modulus_pa,
         density: c.density_kg_m3,
     });
-    let y_root = s.origin_m[1];
+    let y_root = left_half_root(s);
     let mut boxes = Vec::with_capacity(nodes.len() - 1);
     let mut elements = Vec::with_capacity(nodes.len() - 1);
     for e in 0..nodes.len() - 1 {
         let (a, b) = (&sections[e], &sections[e + 1]);
         let chord = 0.5 * (a.chord + b.chord);
         let twist = 0.5 * (a.twist + b.twist);
+        let roll = 0.5 * (a.roll + b.roll);
         let height = match st.box_height_to_chord {
             Some(r) => r * chord,
             None => 0.5 * (airfoil.thickness(xf) + airfoil.thickness(xr)) * chord - t_skin,
@@ -506,7 +557,7 @@ pub fn build_box_beam(
                 mass_per_length: section.mass_per_length(),
                 mass_moment_per_length: section.mass_moment_per_length(),
             },
-            orientation: Vec3::new(twist.sin(), 0.0, twist.cos()),
+            orientation: up_direction(twist, roll),
         });
         boxes.push(section);
     }

@@ -27,7 +27,7 @@ use flexaero_couple::adjoint::{
     AdjointFunction, AdjointStats, CoupledResidual, DesignInputs, TotalDerivatives,
 };
 use flexaero_couple::{CouplingSettings, CouplingStatus, DivergenceReason};
-use flexaero_geom::{MeshSensitivities, SurfaceDefinition};
+use flexaero_geom::{LiftingSurface, MeshSensitivities, SurfaceDefinition};
 use flexaero_opt::{Constraint, Evaluation, Problem, Variable};
 use rayon::prelude::*;
 
@@ -149,6 +149,19 @@ struct DesignModel {
     warm: Option<Vec<flexaero_struct::NodalDisplacements>>,
 }
 
+/// The planform of an optimised surface: its mesh sensitivities and design updates are
+/// those of [`SurfaceDefinition`]; a sectioned surface is refused naming its key.
+fn planform_of(surface: &LiftingSurface) -> Result<&SurfaceDefinition, FlexaeroError> {
+    surface.definition.planform().ok_or_else(|| {
+        unsupported(
+            "surface[0].section",
+            "optimisation needs a planform surface (span_m, root_chord_m, ...): its design \
+             variables and mesh sensitivities are the planform's, and a surface given by \
+             [[surface.section]] has none",
+        )
+    })
+}
+
 fn unsupported(key: &str, reason: &str) -> FlexaeroError {
     FlexaeroError::Invalid {
         key: key.into(),
@@ -159,8 +172,8 @@ fn unsupported(key: &str, reason: &str) -> FlexaeroError {
 fn family_len(case: &Case, kind: VariableKind) -> usize {
     let s = &case.surface[0];
     match kind {
-        VariableKind::TwistDeg => s.twist_deg.len(),
-        VariableKind::ChordScale => s.chord_scale.len(),
+        VariableKind::TwistDeg => s.twist_deg().len(),
+        VariableKind::ChordScale => s.chord_scale().len(),
         VariableKind::WallThicknessM => s
             .structure
             .as_ref()
@@ -200,12 +213,12 @@ pub fn slot_value(case: &Case, slot: DesignSlot) -> f64 {
     match slot.kind {
         VariableKind::AlphaDeg => case.flight.alpha_deg,
         VariableKind::SpeedMS => case.flight.speed_m_s,
-        VariableKind::Taper => s.taper,
-        VariableKind::SpanM => s.span_m,
-        VariableKind::SweepDeg => s.sweep_deg,
-        VariableKind::DihedralDeg => s.dihedral_deg,
-        VariableKind::TwistDeg => s.twist_deg[slot.index],
-        VariableKind::ChordScale => s.chord_scale[slot.index],
+        VariableKind::Taper => s.taper(),
+        VariableKind::SpanM => s.span_m.unwrap_or(f64::NAN),
+        VariableKind::SweepDeg => s.sweep_deg(),
+        VariableKind::DihedralDeg => s.dihedral_deg(),
+        VariableKind::TwistDeg => s.twist_deg()[slot.index],
+        VariableKind::ChordScale => s.chord_scale()[slot.index],
         VariableKind::WallThicknessM => s
             .structure
             .as_ref()
@@ -219,12 +232,20 @@ fn set_slot(case: &mut Case, slot: DesignSlot, v: f64) {
     match slot.kind {
         VariableKind::AlphaDeg => case.flight.alpha_deg = v,
         VariableKind::SpeedMS => case.flight.speed_m_s = v,
-        VariableKind::Taper => s.taper = v,
-        VariableKind::SpanM => s.span_m = v,
-        VariableKind::SweepDeg => s.sweep_deg = v,
-        VariableKind::DihedralDeg => s.dihedral_deg = v,
-        VariableKind::TwistDeg => s.twist_deg[slot.index] = v,
-        VariableKind::ChordScale => s.chord_scale[slot.index] = v,
+        VariableKind::Taper => s.taper = Some(v),
+        VariableKind::SpanM => s.span_m = Some(v),
+        VariableKind::SweepDeg => s.sweep_deg = Some(v),
+        VariableKind::DihedralDeg => s.dihedral_deg = Some(v),
+        VariableKind::TwistDeg => {
+            let mut t = s.twist_deg().to_vec();
+            t[slot.index] = v;
+            s.twist_deg = Some(t);
+        }
+        VariableKind::ChordScale => {
+            let mut c = s.chord_scale().to_vec();
+            c[slot.index] = v;
+            s.chord_scale = Some(c);
+        }
         VariableKind::WallThicknessM => {
             if let Some(Spar::Tube(t)) = s.structure.as_mut().map(|st| &mut st.spar) {
                 t.wall_thickness_m[slot.index] = v;
@@ -552,7 +573,7 @@ impl DesignModel {
                 reason: e.to_string(),
             })?;
         Ok(Self {
-            definition: surface.definition.clone(),
+            definition: planform_of(surface)?.clone(),
             flight,
             residual,
             settings: CouplingSettings {
@@ -622,6 +643,14 @@ pub(crate) fn design_slots(
         return Err(unsupported(
             "surface",
             "optimisation supports one lifting surface (with its spar) for now",
+        ));
+    }
+    if case.surface[0].is_sectioned() {
+        return Err(unsupported(
+            "surface[0].section",
+            "optimisation needs a planform surface (span_m, root_chord_m, ...): its design \
+             variables and mesh sensitivities are the planform's, and a surface given by \
+             [[surface.section]] has none",
         ));
     }
     let st = case.surface[0].structure.as_ref().ok_or_else(|| {
@@ -850,9 +879,9 @@ fn evaluate_design(
     let chain = Chain {
         slots: &problem.slots,
         sensitivities: if need_gradients && geometric {
-            Some(surface.definition.mesh_sensitivities().map_err(|source| {
+            Some(planform_of(surface)?.mesh_sensitivities().map_err(|source| {
                 FlexaeroError::Geometry {
-                    surface: surface.definition.name.clone(),
+                    surface: surface.definition.name().to_string(),
                     source,
                 }
             })?)
@@ -924,11 +953,16 @@ fn evaluate_design(
         q
     };
     let speed = unit(VariableKind::SpeedMS, flight.speed);
-    let span = unit(VariableKind::SpanM, case.surface[0].span_m);
+    let span = unit(
+        VariableKind::SpanM,
+        case.surface[0]
+            .span_m
+            .unwrap_or_else(|| surface.definition.span()),
+    );
     let mut area = Quantity::constant(vehicle.reference.area, n);
     if case.reference.area_m2.is_none() {
         for (j, s) in problem.slots.iter().enumerate() {
-            area.gradient[j] = area_derivative(&surface.definition, *s);
+            area.gradient[j] = area_derivative(planform_of(surface)?, *s);
         }
     }
     let rho = flight.atmosphere.density;

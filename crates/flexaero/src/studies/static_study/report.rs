@@ -97,8 +97,8 @@ impl GeometryRecord {
             .iter()
             .zip(result.solution.displacements())
             .map(|(s, u)| BeamGeometry {
-                surface: vehicle.surfaces[s.surface].definition.name.clone(),
-                symmetric: vehicle.surfaces[s.surface].definition.symmetric,
+                surface: vehicle.surfaces[s.surface].definition.name().to_string(),
+                symmetric: vehicle.surfaces[s.surface].definition.symmetric(),
                 nodes: s.beam.nodes.iter().map(arr).collect(),
                 translation: u.translation.iter().map(arr).collect(),
                 rotation: u.rotation.iter().map(arr).collect(),
