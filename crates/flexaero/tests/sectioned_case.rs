@@ -92,7 +92,7 @@ fn case(fin_extra: &str) -> Case {
     Case::from_toml(&case_text(fin_extra), "sectioned.toml").unwrap()
 }
 
-/// (e) The case builds: the fin's sections have roll 90° (the V-tail's halves ∓35.2°, its root
+/// (e) The case builds: the fin's sections have roll 90° (the V-tail's halves ∓30.3°, its root
 /// the bisecting 0), the fin's beam is clamped at its root node 0 with the point mass on the
 /// node nearest to position_m (the tip), the reference values come from the planform wing
 /// unchanged; a static analysis in sideslip converges and bends the fin tip towards −y
