@@ -4,8 +4,7 @@
 use flexaero_aero::{FreeStream, ReferenceValues, VlmSettings, VortexLatticeSolver};
 use flexaero_core::Vec3;
 use flexaero_geom::{
-    Airfoil, ChordLaw, SectionSpec, SectionedDefinition, Spacing, SurfaceDefinition,
-    SurfaceMesh,
+    Airfoil, ChordLaw, SectionSpec, SectionedDefinition, Spacing, SurfaceDefinition, SurfaceMesh,
 };
 
 fn section(le: [f64; 3], chord: f64, twist_deg: f64, airfoil: &Airfoil) -> SectionSpec {
@@ -76,7 +75,10 @@ fn sectioned_flat_wing_gives_the_planform_cl_and_cdi() {
         coefficients(&p.mesh, &flow, &r),
         coefficients(&s.mesh, &flow, &r),
     );
-    println!("planform CL {} CDi {} | sections CL {} CDi {}", a[0], a[1], b[0], b[1]);
+    println!(
+        "planform CL {} CDi {} | sections CL {} CDi {}",
+        a[0], a[1], b[0], b[1]
+    );
     for (k, name) in ["CL", "CDi Trefftz", "CDi near field"].iter().enumerate() {
         assert!(
             (a[k] - b[k]).abs() < 1e-12,
@@ -115,7 +117,11 @@ fn fin_in_sideslip_is_the_wing_at_incidence_rotated_about_x() {
     };
     let wing = surface([0.5, 3.0, 0.0]).build().unwrap();
     let fin = surface([0.5, 0.0, 3.0]).build().unwrap();
-    assert!(fin.sections.iter().all(|s| s.roll == 0.5 * std::f64::consts::PI));
+    assert!(
+        fin.sections
+            .iter()
+            .all(|s| s.roll == 0.5 * std::f64::consts::PI)
+    );
     let r = ReferenceValues {
         area: wing.definition.planform_area(),
         chord: wing.definition.mean_aerodynamic_chord(),
@@ -141,5 +147,10 @@ fn fin_in_sideslip_is_the_wing_at_incidence_rotated_about_x() {
     assert!(w[0] > 0.1, "the wing lifts: CL {}", w[0]);
     assert!((f[3] + w[0]).abs() < 1e-10, "CY {} vs -CL {}", f[3], -w[0]);
     assert!((f[1] - w[1]).abs() < 1e-10 && (f[2] - w[2]).abs() < 1e-10);
-    assert!((f[0] - w[3]).abs() < 1e-10, "fin CL {} vs wing CY {}", f[0], w[3]);
+    assert!(
+        (f[0] - w[3]).abs() < 1e-10,
+        "fin CL {} vs wing CY {}",
+        f[0],
+        w[3]
+    );
 }

@@ -1,7 +1,9 @@
 //! What a [`crate::LiftingSurface`] was built from: a planform ([`SurfaceDefinition`]) or a list
 //! of sections ([`SectionedDefinition`]), with the reference values and builders both share.
 
-use crate::{Airfoil, GeomError, LiftingSurface, PanelMesh, SectionedDefinition, SurfaceDefinition};
+use crate::{
+    Airfoil, GeomError, LiftingSurface, PanelMesh, SectionedDefinition, SurfaceDefinition,
+};
 
 /// The definition of one lifting surface, by kind.
 ///
@@ -9,6 +11,11 @@ use crate::{Airfoil, GeomError, LiftingSurface, PanelMesh, SectionedDefinition, 
 /// parameters (the optimisation's mesh sensitivities and design updates) match on
 /// [`SurfaceGeometry::Planform`] and reject a sectioned surface by name; everything else uses
 /// the methods below, which mean the same for both kinds.
+#[allow(
+    clippy::large_enum_variant,
+    reason = "one per surface beside its mesh, which dwarfs it; boxing would only add an \
+              indirection to every planform access"
+)]
 #[derive(Debug, Clone, PartialEq)]
 pub enum SurfaceGeometry {
     /// Span, chord law, sweep, dihedral, B-spline twist and chord (sheared sections, φ = 0).

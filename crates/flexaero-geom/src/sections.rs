@@ -168,7 +168,11 @@ impl SectionedDefinition {
 
     /// Whether the first section lies on the symmetry plane of a symmetric surface.
     fn root_on_symmetry_plane(&self) -> bool {
-        self.symmetric && self.sections.first().is_some_and(|s| s.leading_edge.y == 0.0)
+        self.symmetric
+            && self
+                .sections
+                .first()
+                .is_some_and(|s| s.leading_edge.y == 0.0)
     }
 
     /// Checks the sections and the mesh density; the error names the field (with the section
@@ -279,10 +283,7 @@ impl SectionedDefinition {
             .iter()
             .map(|l| n_panels as f64 * l / total)
             .collect();
-        let mut n: Vec<usize> = ideal
-            .iter()
-            .map(|x| (x.floor() as usize).max(1))
-            .collect();
+        let mut n: Vec<usize> = ideal.iter().map(|x| (x.floor() as usize).max(1)).collect();
         // Add panels where the ideal count is furthest above the current one, remove where it
         // is furthest below (never below one panel).
         while n.iter().sum::<usize>() < n_panels {

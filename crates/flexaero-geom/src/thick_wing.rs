@@ -15,8 +15,7 @@ use flexaero_core::Vec3;
 
 use crate::surface_mesh_io::{PanelMesh, SpanColumns, WakeEdge};
 use crate::{
-    Airfoil, GeomError, LiftingSurface, SectionedDefinition, SurfaceDefinition,
-    chordwise_stations,
+    Airfoil, GeomError, LiftingSurface, SectionedDefinition, SurfaceDefinition, chordwise_stations,
 };
 
 /// ½ t̃(ξ_i) = ½ max(t(ξ_i) − ξ_i t(1), 0) per unit chord at the chordwise stations `xi`: the
@@ -92,67 +91,67 @@ fn thick_surface(
             nodes[r * ns + j] = Vec3::new(p.x, y, p.z);
         }
     }
-        let node = |r: usize, j: usize| r * ns + j;
-        let nsp = ns - 1;
-        let n_around = n_rows - 1;
-        let mut panels = Vec::with_capacity(n_around * nsp + 2 * nc);
-        for r in 0..n_around {
-            for j in 0..nsp {
-                panels.push([
-                    node(r, j),
-                    node(r + 1, j),
-                    node(r + 1, j + 1),
-                    node(r, j + 1),
-                ]);
-            }
+    let node = |r: usize, j: usize| r * ns + j;
+    let nsp = ns - 1;
+    let n_around = n_rows - 1;
+    let mut panels = Vec::with_capacity(n_around * nsp + 2 * nc);
+    for r in 0..n_around {
+        for j in 0..nsp {
+            panels.push([
+                node(r, j),
+                node(r + 1, j),
+                node(r + 1, j + 1),
+                node(r, j + 1),
+            ]);
         }
-        // Tip caps: lower node row s pairs with upper row n_rows − 1 − s (same ξ).
-        let cap = |j: usize, right: bool, panels: &mut Vec<[usize; 4]>| {
-            for s in 0..le_row {
-                let l0 = node(s, j);
-                let l1 = node(s + 1, j);
-                let u0 = node(n_rows - 1 - s, j);
-                let u1 = node(n_rows - 2 - s, j);
-                let p = if s + 1 == le_row {
-                    if right {
-                        [l0, l1, u0, u0]
-                    } else {
-                        [u0, l1, l0, l0]
-                    }
-                } else if right {
-                    [l0, l1, u1, u0]
+    }
+    // Tip caps: lower node row s pairs with upper row n_rows − 1 − s (same ξ).
+    let cap = |j: usize, right: bool, panels: &mut Vec<[usize; 4]>| {
+        for s in 0..le_row {
+            let l0 = node(s, j);
+            let l1 = node(s + 1, j);
+            let u0 = node(n_rows - 1 - s, j);
+            let u1 = node(n_rows - 2 - s, j);
+            let p = if s + 1 == le_row {
+                if right {
+                    [l0, l1, u0, u0]
                 } else {
-                    [u0, u1, l1, l0]
-                };
-                panels.push(p);
-            }
-        };
-        cap(ns - 1, true, &mut panels);
-        if cap_root {
-            cap(0, false, &mut panels);
+                    [u0, l1, l0, l0]
+                }
+            } else if right {
+                [l0, l1, u1, u0]
+            } else {
+                [u0, u1, l1, l0]
+            };
+            panels.push(p);
         }
-        let top = n_rows - 1;
-        let wake_edges = (0..nsp)
-            .map(|j| WakeEdge {
-                upper_panel: (n_around - 1) * nsp + j,
-                lower_panel: j,
-                upper_nodes: [node(top, j), node(top, j + 1)],
-                lower_nodes: [node(0, j), node(0, j + 1)],
-            })
-            .collect();
-        let mesh = PanelMesh {
-            name: surface.mesh.name.clone(),
-            nodes,
-            panels,
-            wake_edges,
-            symmetric: surface.mesh.symmetric,
-            span_columns: Some(SpanColumns {
-                n_chordwise: n_around,
-                n_span: nsp,
-                leading_edge_nodes: (0..ns).map(|j| node(le_row, j)).collect(),
-                trailing_edge_nodes: (0..ns).map(|j| node(top, j)).collect(),
-            }),
-        };
+    };
+    cap(ns - 1, true, &mut panels);
+    if cap_root {
+        cap(0, false, &mut panels);
+    }
+    let top = n_rows - 1;
+    let wake_edges = (0..nsp)
+        .map(|j| WakeEdge {
+            upper_panel: (n_around - 1) * nsp + j,
+            lower_panel: j,
+            upper_nodes: [node(top, j), node(top, j + 1)],
+            lower_nodes: [node(0, j), node(0, j + 1)],
+        })
+        .collect();
+    let mesh = PanelMesh {
+        name: surface.mesh.name.clone(),
+        nodes,
+        panels,
+        wake_edges,
+        symmetric: surface.mesh.symmetric,
+        span_columns: Some(SpanColumns {
+            n_chordwise: n_around,
+            n_span: nsp,
+            leading_edge_nodes: (0..ns).map(|j| node(le_row, j)).collect(),
+            trailing_edge_nodes: (0..ns).map(|j| node(top, j)).collect(),
+        }),
+    };
     mesh.validate()?;
     Ok(mesh)
 }

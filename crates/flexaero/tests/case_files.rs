@@ -57,7 +57,10 @@ fn the_default_case_is_the_sailplane_baseline_of_the_issue() {
     let case = Case::default_case();
     assert_eq!(case.case.name, "sailplane");
     let s = &case.surface[0];
-    assert_eq!((s.span_m, s.root_chord_m, s.taper()), (Some(15.0), Some(0.7), 1.0));
+    assert_eq!(
+        (s.span_m, s.root_chord_m, s.taper()),
+        (Some(15.0), Some(0.7), 1.0)
+    );
     assert!(s.twist_deg().iter().all(|&t| t == 0.0));
     let st = tube(&case);
     assert!(st.wall_thickness_m.iter().all(|&t| t == 0.0044));

@@ -96,7 +96,10 @@ fn lamination_parameters(angles_deg: &[f64]) -> [f64; 4] {
 fn shipped_f1_case_is_an_inverted_composite_box_making_downforce() {
     let case = f1_case();
     let s = &case.surface[0];
-    assert_eq!((s.span_m, s.root_chord_m, s.taper()), (Some(1.0), Some(0.2), 1.0));
+    assert_eq!(
+        (s.span_m, s.root_chord_m, s.taper()),
+        (Some(1.0), Some(0.2), 1.0)
+    );
     assert!(s.inverted && s.symmetric);
     let st = s.structure.as_ref().unwrap();
     assert_eq!(st.kind(), StructureKind::CompositeBox);
@@ -412,7 +415,10 @@ fn composite_box_mass_is_the_wall_and_core_mass() {
     );
     // Box width (0.55 − 0.15) c; height from the S1223's thickness at the spars less a skin.
     assert!(rel(b.width, 0.4 * 0.2) < 1e-12);
-    let airfoil = model.vehicle.surfaces[0].definition.common_airfoil().unwrap();
+    let airfoil = model.vehicle.surfaces[0]
+        .definition
+        .common_airfoil()
+        .unwrap();
     let h = 0.5 * (airfoil.thickness(0.15) + airfoil.thickness(0.55)) * 0.2 - t;
     assert!(rel(b.height, h) < 1e-12);
 }

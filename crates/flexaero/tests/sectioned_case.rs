@@ -125,7 +125,10 @@ fn a_case_with_section_surfaces_builds_and_solves_in_sideslip() {
     let flight = FlightCondition::from_case(&case.flight).unwrap();
     let result = run_static(&vehicle, &flight, coupling_settings(&case.coupling)).unwrap();
     let u = &result.solution.displacements()[0];
-    assert!(matches!(result.solution.status(), flexaero_couple::CouplingStatus::Converged));
+    assert!(matches!(
+        result.solution.status(),
+        flexaero_couple::CouplingStatus::Converged
+    ));
     let tip = u.translation.last().unwrap();
     println!("fin tip deflection {tip:?} m, CL {}", result.summary.cl);
     assert!(tip.y < 0.0, "the fin tip moves to port: {tip:?}");

@@ -76,7 +76,10 @@ fn sections_of(p: &SurfaceDefinition) -> SectionedDefinition {
 
 fn max_distance(a: &[Vec3], b: &[Vec3]) -> f64 {
     assert_eq!(a.len(), b.len());
-    a.iter().zip(b).map(|(p, q)| (p - q).norm()).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(p, q)| (p - q).norm())
+        .fold(0.0, f64::max)
 }
 
 /// (a) A sectioned flat wing (root and tip of a tapered, swept, twisted, cambered planform
@@ -186,7 +189,10 @@ fn v_tail_is_the_flat_tail_rotated_about_x() {
     )
     .build()
     .unwrap();
-    assert_eq!(full.definition.sectioned().unwrap().panels_per_segment(), [8, 8]);
+    assert_eq!(
+        full.definition.sectioned().unwrap().panels_per_segment(),
+        [8, 8]
+    );
     for (j, s) in full.sections.iter().enumerate() {
         let expected = match j {
             0..8 => -gamma,
@@ -211,7 +217,11 @@ fn v_tail_is_the_flat_tail_rotated_about_x() {
     .unwrap();
     assert_eq!(half.sections[0].roll, 0.0);
     assert!((0..6).all(|i| half.mesh.vertex(i, 0).y == 0.0));
-    assert!(half.sections[1..].iter().all(|s| (s.roll - gamma).abs() < 1e-15));
+    assert!(
+        half.sections[1..]
+            .iter()
+            .all(|s| (s.roll - gamma).abs() < 1e-15)
+    );
 }
 
 /// (d) A winglet: a flat tapered panel to a kink and a vertical panel above it. The mesh is
@@ -242,7 +252,11 @@ fn winglet_builds_a_continuous_mesh_with_the_bisecting_kink() {
     assert!((kink.roll - 45f64.to_radians()).abs() < 1e-15);
     assert!((kink.leading_edge - Vec3::new(0.2, 4.0, 0.0)).norm() < 1e-15);
     assert!((kink.u - 0.8).abs() < 1e-15);
-    assert!(s.sections[9..].iter().all(|c| (c.roll - 0.5 * PI).abs() < 1e-15));
+    assert!(
+        s.sections[9..]
+            .iter()
+            .all(|c| (c.roll - 0.5 * PI).abs() < 1e-15)
+    );
     assert!(s.sections[..8].iter().all(|c| c.roll == 0.0));
     assert_eq!((s.sections[0].u, s.sections[10].u), (0.0, 1.0));
     // Continuity: neighbouring columns are one panel width apart (0.5 m in the y-z plane on

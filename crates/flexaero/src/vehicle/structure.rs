@@ -473,9 +473,7 @@ pub fn build_box_beam(
     let sections = &geometry.sections;
     let nodes: Vec<Vec3> = sections
         .iter()
-        .map(|sec| {
-            sec.chord_point(xm) + camber_sign * airfoil.camber(xm) * sec.chord * sec.up()
-        })
+        .map(|sec| sec.chord_point(xm) + camber_sign * airfoil.camber(xm) * sec.chord * sec.up())
         .collect();
     let t_skin = skin.n_plies as f64 * skin.ply_thickness_m;
     let spar = |_: ()| match &st.spar_web {

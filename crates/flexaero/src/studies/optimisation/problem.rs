@@ -879,12 +879,14 @@ fn evaluate_design(
     let chain = Chain {
         slots: &problem.slots,
         sensitivities: if need_gradients && geometric {
-            Some(planform_of(surface)?.mesh_sensitivities().map_err(|source| {
-                FlexaeroError::Geometry {
-                    surface: surface.definition.name().to_string(),
-                    source,
-                }
-            })?)
+            Some(
+                planform_of(surface)?
+                    .mesh_sensitivities()
+                    .map_err(|source| FlexaeroError::Geometry {
+                        surface: surface.definition.name().to_string(),
+                        source,
+                    })?,
+            )
         } else {
             None
         },
