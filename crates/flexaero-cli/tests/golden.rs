@@ -22,8 +22,10 @@ use std::process::Command;
 use std::sync::OnceLock;
 
 /// The golden cases and the groups of fixture entries their tests check.
-const CASES: [(&str, &[&str]); 5] = [
+const CASES: [(&str, &[&str]); 7] = [
     ("sailplane", &["baseline"]),
+    ("wing-tail-fin", &["vehicle"]),
+    ("wing-tail-fin-modes", &["vehicle-modes"]),
     ("sailplane-polar", &["polar"]),
     ("sailplane-modes", &["modes"]),
     (
@@ -325,6 +327,16 @@ fn sailplane_modes() -> &'static Study {
     RUN.get_or_init(|| Study::run("sailplane-modes"))
 }
 
+fn wing_tail_fin() -> &'static Study {
+    static RUN: OnceLock<Study> = OnceLock::new();
+    RUN.get_or_init(|| Study::run("wing-tail-fin"))
+}
+
+fn wing_tail_fin_modes() -> &'static Study {
+    static RUN: OnceLock<Study> = OnceLock::new();
+    RUN.get_or_init(|| Study::run("wing-tail-fin-modes"))
+}
+
 fn sink_speed() -> &'static Study {
     static RUN: OnceLock<Study> = OnceLock::new();
     RUN.get_or_init(|| Study::run("sailplane-sink-speed"))
@@ -380,6 +392,32 @@ fn sailplane_modes_keep_their_frequencies() {
     let s = sailplane_modes();
     s.assert_ran();
     s.check_group("modes");
+}
+
+/// The wing–tail–fin demonstration vehicle (cases/wing-tail-fin.toml: wing, tail, fin by
+/// sections and a fuselage beam joined into one structure, clamped at the wing–fuselage
+/// joint) converges in at most 9 passes to CL, CD, CDi within 1e-9 relative, CM within 3e-9,
+/// the wing tip deflection and the support reaction within 3e-8, the KS failure within 2e-8
+/// and the structure's mass and centre of gravity within 1e-10 of the golden run.
+///
+/// Tolerances (reasons in the fixture): last-bit changes of the stiffness move the
+/// displacements and the reaction (a difference W − L) by up to 2.1e-9 relative, the
+/// coefficients by ≤ 1.3e-10; each tolerance is 14–30 times its measured spread.
+#[test]
+fn wing_tail_fin_vehicle_headline_numbers_hold() {
+    let s = wing_tail_fin();
+    s.assert_ran();
+    s.check_group("vehicle");
+}
+
+/// The free–free modes of the same vehicle (cases/wing-tail-fin-modes.toml) end "done" with
+/// exactly six rigid-body modes, the mass properties within 1e-10 and six elastic
+/// frequencies within 1e-8 of the golden run (last-bit changes of the stiffness: ≤ 6.7e-10).
+#[test]
+fn wing_tail_fin_modes_keep_their_frequencies() {
+    let s = wing_tail_fin_modes();
+    s.assert_ran();
+    s.check_group("vehicle-modes");
 }
 
 /// The sink-speed optimisation (SLSQP, 13 variables, cases/sailplane-sink-speed.toml) exits

@@ -344,3 +344,44 @@ fn bad_vehicle_structures_name_the_key() {
         &["free", "inertia relief"],
     );
 }
+
+/// `flexaero schema` lists the vehicle-structure keys.
+#[test]
+fn the_schema_lists_the_vehicle_structure_keys() {
+    let text = flexaero::schema::case_reference(&flexaero::registry());
+    for key in [
+        "beam",
+        "start_m",
+        "outer_radius_m",
+        "joint",
+        "parent",
+        "child",
+        "near_m",
+        "translational_stiffness_n_m",
+        "rotational_stiffness_n_m_rad",
+        "support",
+        "component",
+    ] {
+        assert!(text.contains(key), "schema lacks {key}");
+    }
+}
+
+/// The two shipped wing–tail–fin cases describe the same vehicle: only `[case]` and
+/// `[study]` differ.
+#[test]
+fn the_wing_tail_fin_cases_describe_one_vehicle() {
+    let read = |name: &str| {
+        Case::from_file(
+            &Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../cases")
+                .join(name),
+        )
+        .unwrap()
+    };
+    let (statics, modes) = (read("wing-tail-fin.toml"), read("wing-tail-fin-modes.toml"));
+    let mut same = modes.clone();
+    same.case = statics.case.clone();
+    same.study = statics.study.clone();
+    assert_eq!(same, statics);
+    assert_eq!(modes.study.kind, "modes");
+}
