@@ -385,3 +385,25 @@ fn the_wing_tail_fin_cases_describe_one_vehicle() {
     assert_eq!(same, statics);
     assert_eq!(modes.study.kind, "modes");
 }
+
+/// `reference.surface` picks the surface whose planform gives the reference values; a name
+/// that is no surface is an error listing the surfaces.
+#[test]
+fn the_reference_surface_gives_the_reference_values() {
+    let mut c = case();
+    let wing = common::build(&c, Path::new(".")).vehicle.reference;
+    assert!((wing.area - 10.0).abs() < 1e-12 && (wing.span - 10.0).abs() < 1e-12);
+    c.reference.surface = Some("tail".into());
+    let tail = common::build(&c, Path::new(".")).vehicle.reference;
+    assert!((tail.area - 1.8).abs() < 1e-12 && (tail.span - 3.0).abs() < 1e-12);
+    assert!((tail.chord - 0.6).abs() < 1e-12);
+    c.reference.surface = Some("canard".into());
+    let e = common::try_build(&c, Path::new("."))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(
+        e.contains("reference.surface") && e.contains("wing, tail"),
+        "{e}"
+    );
+}

@@ -221,11 +221,17 @@ impl Default for Flight {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct Reference {
-    /// Reference area S [m²] (> 0); default: the first surface's planform area (both halves).
+    /// The surface whose planform area, mean aerodynamic chord and span give the defaults of
+    /// the three values below (e.g. "wing" on a vehicle whose first surface is not the
+    /// wing); default: the first surface.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub surface: Option<String>,
+    /// Reference area S [m²] (> 0); default: the reference surface's planform area (both
+    /// halves).
     pub area_m2: Option<f64>,
-    /// Reference chord [m] (> 0); default: the first surface's mean aerodynamic chord.
+    /// Reference chord [m] (> 0); default: the reference surface's mean aerodynamic chord.
     pub chord_m: Option<f64>,
-    /// Reference span [m] (> 0); default: the first surface's span.
+    /// Reference span [m] (> 0); default: the reference surface's span.
     pub span_m: Option<f64>,
     /// Moment reference point [m], global frame (x downstream, y starboard, z up).
     pub moment_point_m: [f64; 3],
@@ -234,6 +240,7 @@ pub struct Reference {
 impl Default for Reference {
     fn default() -> Self {
         Self {
+            surface: None,
             area_m2: None,
             chord_m: None,
             span_m: None,
@@ -350,6 +357,21 @@ impl Case {
             if let Some(v) = v {
                 check(key, v, open_closed(0.0, 1e6), "(0, 1e6]")?;
             }
+        }
+        if let Some(name) = &r.surface
+            && !self.surface.iter().any(|s| &s.name == name)
+        {
+            return Err(FlexaeroError::Invalid {
+                key: "reference.surface".into(),
+                reason: format!(
+                    "'{name}' is not a surface of the case; the surfaces are: {}",
+                    self.surface
+                        .iter()
+                        .map(|s| s.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            });
         }
         for (k, v) in r.moment_point_m.iter().enumerate() {
             check_finite(&format!("reference.moment_point_m[{k}]"), *v)?;

@@ -169,7 +169,7 @@ impl Vehicle {
             };
         }
         self.lattice.meshes[k] = geometry.mesh.clone();
-        if k == 0 {
+        if k == reference_surface(reference, &self.surfaces) {
             let d = &geometry.definition;
             self.reference.area = reference.area_m2.unwrap_or(d.planform_area());
             self.reference.chord = reference.chord_m.unwrap_or(d.mean_aerodynamic_chord());
@@ -201,9 +201,9 @@ impl Vehicle {
             .map(|b| build_body(b, base_dir))
             .collect::<Result<Vec<_>, _>>()?;
         let r = &case.reference;
-        // Defaults from the first surface; a case of bodies only takes the first body's
-        // frontal area, length and largest diameter.
-        let (area, chord, span) = match surfaces.first() {
+        // Defaults from the reference surface (`reference.surface`, else the first); a case of
+        // bodies only takes the first body's frontal area, length and largest diameter.
+        let (area, chord, span) = match surfaces.get(reference_surface(r, &surfaces)) {
             Some(s) => (
                 s.definition.planform_area(),
                 s.definition.mean_aerodynamic_chord(),
@@ -331,6 +331,16 @@ impl Vehicle {
             viscous,
         })
     }
+}
+
+/// The index of the surface whose planform gives the default reference values: the one
+/// `reference.surface` names (validated), else the first.
+fn reference_surface(reference: &Reference, surfaces: &[LiftingSurface]) -> usize {
+    reference
+        .surface
+        .as_ref()
+        .and_then(|name| surfaces.iter().position(|s| s.definition.name() == name))
+        .unwrap_or(0)
 }
 
 /// The transfer scheme of a structural surface (`structure.transfer`, the RBF support radius
