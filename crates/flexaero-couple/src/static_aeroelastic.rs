@@ -235,15 +235,7 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
     ) -> Result<Vec<f64>, CoupleError> {
         self.check_state(q)?;
         let fixed = fixed_loads(&self.model, &self.structures, load);
-        let mut pass = Loop {
-            model: &self.model,
-            structures: &self.structures,
-            aero: &mut self.aero,
-            flow: &load.free_stream,
-            fixed: &fixed,
-            last: None,
-        };
-        let (_, _, loads) = pass.loads(q)?;
+        let (_, _, loads) = self.pass(load, &fixed).loads(q)?;
         Ok(loads.iter().flat_map(|l| l.to_vector()).collect())
     }
 
@@ -283,6 +275,22 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
         Ok(q)
     }
 
+    /// One pass of the loop under `load` with the structures' fixed loads `fixed`.
+    fn pass<'a>(
+        &'a mut self,
+        load: &'a StaticLoadCase,
+        fixed: &'a [NodalLoads],
+    ) -> Loop<'a, A, T, E> {
+        Loop {
+            model: &self.model,
+            structures: &self.structures,
+            aero: &mut self.aero,
+            flow: &load.free_stream,
+            fixed,
+            last: None,
+        }
+    }
+
     fn check_state(&self, q: &[f64]) -> Result<(), CoupleError> {
         let n = self.state_len();
         if q.len() == n {
@@ -317,14 +325,7 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
         let n_state = self.state_len();
         let fixed = fixed_loads(&self.model, &self.structures, load);
         let u0 = initial_state(&self.model, &self.structures, n_state, initial);
-        let mut map = Loop {
-            model: &self.model,
-            structures: &self.structures,
-            aero: &mut self.aero,
-            flow: &load.free_stream,
-            fixed: &fixed,
-            last: None,
-        };
+        let mut map = self.pass(load, &fixed);
         if n_state == 0 {
             let state = map.evaluate(&[])?;
             return Ok(state.into_solution(CouplingStatus::Converged, Vec::new(), 1));
