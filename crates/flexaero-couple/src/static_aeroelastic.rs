@@ -17,9 +17,10 @@
 use flexaero_aero::{AeroError, FreeStream, VlmSettings, VlmSolution, VortexLatticeSolver};
 use flexaero_core::Vec3;
 use flexaero_geom::SurfaceMesh;
+use flexaero_struct::beam::{InertiaRelief, ReliefMethod, RigidAcceleration};
 use flexaero_struct::{
     BeamElement, BeamElementKind, BeamModel, LinearBeamSolver, MassModel, NodalDisplacements,
-    NodalLoads,
+    NodalLoads, Support,
 };
 
 use crate::CoupleError;
@@ -86,6 +87,10 @@ pub struct JoinedStructure<E = BeamElement> {
     pub masses: MassModel,
     /// Loads that depend neither on the deformation nor on the flight condition [N, N m].
     pub applied_loads: NodalLoads,
+    /// How a free structure (`model.support` = [`Support::Free`]) is balanced: inertia relief
+    /// ([`flexaero_struct::beam::inertia_relief`]) by the direct projection or the airship
+    /// study's iteration; unused for a supported structure.
+    pub inertia_relief: ReliefMethod,
 }
 
 /// All surfaces of a vehicle (undeformed) and the flexible ones among them; `M` is the aero
@@ -116,6 +121,8 @@ pub struct StaticAeroelasticSolution<M = SurfaceMesh, S = VlmSolution> {
     pub loads: Vec<NodalLoads>,
     /// The loads and displacements of the whole joined structure, when there is one.
     pub joined: Option<(NodalLoads, NodalDisplacements)>,
+    /// The rigid-body accelerations of a free (inertia-relieved) joined structure.
+    pub acceleration: Option<RigidAcceleration>,
     /// Deformed aero meshes of every surface.
     pub meshes: Vec<M>,
     /// The aerodynamic solution on the deformed meshes.
@@ -126,18 +133,56 @@ pub struct StaticAeroelasticSolution<M = SurfaceMesh, S = VlmSolution> {
 /// surface, or the joined vehicle structure.
 #[derive(Debug, Clone)]
 enum Structures {
-    Separate(Vec<LinearBeamSolver>),
+    Separate(Vec<StructureSolver>),
     Joined {
-        solver: Box<LinearBeamSolver>,
+        solver: Box<StructureSolver>,
         surface_nodes: Vec<usize>,
     },
 }
 
 impl Structures {
-    fn solvers(&self) -> &[LinearBeamSolver] {
+    fn solvers(&self) -> &[StructureSolver] {
         match self {
             Self::Separate(s) => s,
             Self::Joined { solver, .. } => std::slice::from_ref(solver.as_ref()),
+        }
+    }
+}
+
+/// The structural operator of one structure: a supported one's factored stiffness, or a free
+/// one's inertia relief.
+#[derive(Debug, Clone)]
+enum StructureSolver {
+    Supported(LinearBeamSolver),
+    Relieved(InertiaRelief),
+}
+
+impl StructureSolver {
+    fn n_nodes(&self) -> usize {
+        match self {
+            Self::Supported(s) => s.n_nodes(),
+            Self::Relieved(r) => r.n_nodes(),
+        }
+    }
+
+    /// The displacements under `loads` and, for a free structure, its accelerations.
+    fn solve(
+        &self,
+        loads: &NodalLoads,
+    ) -> Result<(NodalDisplacements, Option<RigidAcceleration>), CoupleError> {
+        Ok(match self {
+            Self::Supported(s) => (s.solve(loads)?, None),
+            Self::Relieved(r) => {
+                let s = r.solve(loads)?;
+                (s.displacements, Some(s.acceleration))
+            }
+        })
+    }
+
+    fn reduced_residual(&self, u: &NodalDisplacements, loads: &NodalLoads) -> Vec<f64> {
+        match self {
+            Self::Supported(s) => s.reduced_residual(u, loads),
+            Self::Relieved(r) => r.reduced_residual(u, loads),
         }
     }
 }
@@ -192,13 +237,23 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
                 model
                     .flexible
                     .iter()
-                    .map(|f| LinearBeamSolver::new(&f.beam))
+                    .map(|f| LinearBeamSolver::new(&f.beam).map(StructureSolver::Supported))
                     .collect::<Result<Vec<_>, _>>()?,
             ),
             Some(joined) => {
                 check_joined(joined, &model.flexible)?;
+                let solver = if joined.model.support == Support::Free {
+                    StructureSolver::Relieved(InertiaRelief::new(
+                        &joined.model,
+                        &joined.masses,
+                        None,
+                        joined.inertia_relief,
+                    )?)
+                } else {
+                    StructureSolver::Supported(LinearBeamSolver::new(&joined.model)?)
+                };
                 Structures::Joined {
-                    solver: Box::new(LinearBeamSolver::new(&joined.model)?),
+                    solver: Box::new(solver),
                     surface_nodes: joined.surface_nodes.clone(),
                 }
             }
@@ -268,7 +323,7 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
         let mut offset = 0;
         for solver in self.structures.solvers() {
             let n = 6 * solver.n_nodes();
-            let u = solver.solve(&NodalLoads::from_vector(&f[offset..offset + n]))?;
+            let (u, _) = solver.solve(&NodalLoads::from_vector(&f[offset..offset + n]))?;
             q.extend(u.to_vector());
             offset += n;
         }
@@ -466,6 +521,7 @@ struct LoopState<M, S> {
     loads: Vec<NodalLoads>,
     displacements: Vec<NodalDisplacements>,
     joined: Option<(NodalLoads, NodalDisplacements)>,
+    acceleration: Option<RigidAcceleration>,
 }
 
 impl<M, S> LoopState<M, S> {
@@ -482,6 +538,7 @@ impl<M, S> LoopState<M, S> {
             displacements: self.displacements,
             loads: self.loads,
             joined: self.joined,
+            acceleration: self.acceleration,
             meshes: self.meshes,
             aero: self.aero,
         }
@@ -546,13 +603,15 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
     /// One pass: f(q), then G(q) = K⁻¹ f(q).
     fn evaluate(&mut self, q: &[f64]) -> Result<LoopState<A::Mesh, A::Solution>, CoupleError> {
         let (meshes, aero, loads) = self.loads(q)?;
-        let solved = self
+        let (solved, accelerations): (Vec<_>, Vec<_>) = self
             .structures
             .solvers()
             .iter()
             .zip(&loads)
             .map(|(solver, l)| solver.solve(l))
-            .collect::<Result<Vec<_>, _>>()?;
+            .collect::<Result<Vec<_>, _>>()?
+            .into_iter()
+            .unzip();
         Ok(match self.structures {
             Structures::Separate(_) => LoopState {
                 meshes,
@@ -560,6 +619,7 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
                 loads,
                 displacements: solved,
                 joined: None,
+                acceleration: None,
             },
             Structures::Joined { surface_nodes, .. } => {
                 let slice = |first: usize, n: usize, d: &NodalDisplacements| NodalDisplacements {
@@ -582,6 +642,7 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E> Loop<'_, A, T, E> {
                     loads: surface_loads,
                     displacements,
                     joined: Some((loads[0].clone(), solved[0].clone())),
+                    acceleration: accelerations[0],
                 }
             }
         })

@@ -12,6 +12,7 @@ use flexaero_couple::{
     StaticAeroelastic, StaticLoadCase,
 };
 use flexaero_geom::SurfaceMesh;
+use flexaero_struct::beam::ReliefMethod;
 use flexaero_struct::samples::cantilever_tube;
 use flexaero_struct::{
     BeamElement, BeamModel, IsotropicMaterial, Joint, MassModel, NodalLoads, PointMass, Support,
@@ -114,6 +115,7 @@ fn vehicle() -> AeroelasticConfiguration<SurfaceMesh, SurfaceTransfer, BeamEleme
                 nonstructural_per_length: Vec::new(),
             },
             applied_loads: NodalLoads::zeros(n),
+            inertia_relief: ReliefMethod::Direct,
         }),
     }
 }
@@ -250,6 +252,7 @@ fn a_joined_structure_of_one_beam_is_the_separate_model_bit_for_bit() {
             weight: true,
             masses: MassModel::default(),
             applied_loads: NodalLoads::zeros(n),
+            inertia_relief: ReliefMethod::Direct,
         }),
         ..separate.clone()
     };
@@ -279,6 +282,7 @@ fn a_joined_structure_of_one_beam_is_the_separate_model_bit_for_bit() {
             weight: true,
             masses: MassModel::default(),
             applied_loads: NodalLoads::zeros(n),
+            inertia_relief: ReliefMethod::Direct,
         }),
     };
     let e = StaticAeroelastic::new(

@@ -8,7 +8,7 @@ mod common;
 use std::path::Path;
 
 use flexaero::Case;
-use flexaero::case::StudyTable;
+use flexaero::case::{ReliefCase, StudyTable};
 use flexaero::studies::modes::{ModesOutput, VEHICLE_STRUCTURE};
 use flexaero::vehicle::ComponentKind;
 use nalgebra::{Matrix3, Vector3};
@@ -271,12 +271,14 @@ fn the_clamped_vehicle_is_in_equilibrium_under_lift_and_weight() {
     let w = vs.mass_kg * G0;
     let air_z = total_z + w;
     assert!(air_z > 1000.0, "air load {air_z} N");
+    let reaction = vs.support_reaction_force_n.unwrap();
     assert!(
-        (vs.support_reaction_force_n[2] - (w - air_z)).abs() < 1e-8 * air_z,
+        (reaction[2] - (w - air_z)).abs() < 1e-8 * air_z,
         "R_z {} vs W − L {}",
-        vs.support_reaction_force_n[2],
+        reaction[2],
         w - air_z
     );
+    assert!(vs.acceleration_m_s2.is_none());
     assert!((vs.mass_kg - closed_form_mass()).abs() < 1e-10 * vs.mass_kg);
     // Every component deflects; the wing most.
     let by_name = |n: &str| {
@@ -336,13 +338,90 @@ fn bad_vehicle_structures_name_the_key() {
         &["include_weight", "every component"],
     );
     expect(
-        &|c| {
-            c.support.as_mut().unwrap().kind = flexaero::case::SupportKindCase::Free;
-            c.support.as_mut().unwrap().component = None;
-            c.support.as_mut().unwrap().near_m = None;
-        },
-        &["free", "inertia relief"],
+        &|c| c.support.as_mut().unwrap().inertia_relief = ReliefCase::Iterative,
+        &["support.inertia_relief", "free"],
     );
+}
+
+/// The case's vehicle, free, with inertia relief by `method`.
+fn free_vehicle(method: ReliefCase) -> Case {
+    let mut c = case();
+    let s = c.support.as_mut().unwrap();
+    s.kind = flexaero::case::SupportKindCase::Free;
+    s.component = None;
+    s.near_m = None;
+    s.inertia_relief = method;
+    c
+}
+
+/// The free vehicle with inertia relief: its centre of mass accelerates by (ΣF)/m of the air
+/// loads and the weight (1e-9), nothing holds it (no reaction), its elastic shape is in the
+/// mean axes; the direct and the iterative (airship-study) relief give the same deformation
+/// (1e-8 of the largest displacement) and accelerations.
+#[test]
+fn the_free_vehicle_is_balanced_by_inertia_relief() {
+    let run = |method| {
+        let model = common::build(&free_vehicle(method), Path::new("."));
+        let result = common::run_static(&model).unwrap();
+        assert!(result.summary.converged, "{}", result.summary.status);
+        (model, result)
+    };
+    let (model, direct) = run(ReliefCase::Direct);
+    let vs = direct.summary.vehicle_structure.as_ref().unwrap();
+    assert!(vs.support_reaction_force_n.is_none());
+    let flexaero::analysis::CoupledSolution::Vlm(solution) = &direct.solution else {
+        panic!("a vortex-lattice solution")
+    };
+    let (loads, u) = solution.joined.as_ref().unwrap();
+    let joined = model.vehicle.lattice.joined.as_ref().unwrap();
+    let props = flexaero_struct::MassProperties::of(&joined.model, &joined.masses);
+    let (force, _) = loads.resultant(&joined.model.nodes, &props.centre_of_gravity);
+    let a = vs.acceleration_m_s2.unwrap();
+    for k in 0..3 {
+        assert!(
+            (a[k] * props.mass - force[k]).abs() < 1e-9 * force.norm(),
+            "a[{k}] m = {} vs F = {}",
+            a[k] * props.mass,
+            force[k]
+        );
+    }
+    // Lift exceeds the weight at this speed: the aircraft accelerates upwards.
+    assert!(a[2] > 0.0, "{a:?}");
+    // Mean axes: the momentum of the elastic motion vanishes.
+    let relief = flexaero_struct::beam::InertiaRelief::new(
+        &joined.model,
+        &joined.masses,
+        None,
+        flexaero_struct::beam::ReliefMethod::Direct,
+    )
+    .unwrap();
+    let momentum = relief.mean_axis_momentum(u);
+    let largest = u.translation.iter().map(|t| t.norm()).fold(0.0, f64::max);
+    assert!(
+        momentum
+            .iter()
+            .all(|m| m.abs() < 1e-9 * props.mass * largest),
+        "{momentum:?}"
+    );
+    // The iterative scheme: the same deformation and accelerations.
+    let (_, iterative) = run(ReliefCase::Iterative);
+    let flexaero::analysis::CoupledSolution::Vlm(other) = &iterative.solution else {
+        panic!("a vortex-lattice solution")
+    };
+    let (_, v) = other.joined.as_ref().unwrap();
+    for (x, y) in u.translation.iter().zip(&v.translation) {
+        assert!((x - y).norm() < 1e-8 * largest);
+    }
+    let b = iterative
+        .summary
+        .vehicle_structure
+        .as_ref()
+        .unwrap()
+        .acceleration_m_s2
+        .unwrap();
+    for k in 0..3 {
+        assert!((a[k] - b[k]).abs() < 1e-9 * (a[2].abs() + 1.0));
+    }
 }
 
 /// `flexaero schema` lists the vehicle-structure keys.

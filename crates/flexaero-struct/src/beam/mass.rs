@@ -376,7 +376,12 @@ impl MassProperties {
     pub fn from_mass_matrix(m: &Mat<f64>, nodes: &[Vec3]) -> Self {
         let phi = rigid_body_modes(nodes, Vec3::zeros());
         let mphi = m * &phi;
-        let rb = phi.transpose() * &mphi;
+        Self::from_rigid_body_mass(&(phi.transpose() * &mphi))
+    }
+
+    /// The mass properties from the rigid-body mass matrix about the origin, M_rb = Φᵀ M Φ
+    /// (6 × 6, Φ from [`rigid_body_modes`] about the origin).
+    pub fn from_rigid_body_mass(rb: &Mat<f64>) -> Self {
         // Average the symmetric pairs against round-off.
         let entry = |i: usize, j: usize| 0.5 * (rb[(i, j)] + rb[(j, i)]);
         let mass = (entry(0, 0) + entry(1, 1) + entry(2, 2)) / 3.0;

@@ -7,6 +7,7 @@
 pub mod assembly;
 pub mod coupled;
 pub mod element;
+pub mod inertia_relief;
 pub mod joints;
 pub mod lanczos;
 pub mod mass;
@@ -21,6 +22,7 @@ pub use element::{
     Matrix12, element_rotation, element_stiffness_global, element_stiffness_local,
     element_stiffness_local_for, element_transformation,
 };
+pub use inertia_relief::{InertiaRelief, ReliefMethod, ReliefSolution, RigidAcceleration};
 pub use joints::{DofMap, Joint, JointKind};
 pub use lanczos::{
     LanczosModes, LanczosSettings, LanczosStats, LanczosStatus, assemble_mass_sparse,

@@ -141,11 +141,20 @@ pub struct VehicleStructureSummary {
     pub centre_of_gravity_m: [f64; 3],
     /// Inertia tensor about the centre of gravity [kg m²], rows.
     pub inertia_kg_m2: [[f64; 3]; 3],
-    /// Force [N] and moment [N m] the support exerts on the structure (global axes, moment
-    /// about the support node): it balances the air loads and the weight.
-    pub support_reaction_force_n: [f64; 3],
-    /// The reaction moment [N m].
-    pub support_reaction_moment_n_m: [f64; 3],
+    /// Force [N] the support exerts on a clamped structure (global axes): it balances the air
+    /// loads and the weight.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub support_reaction_force_n: Option<[f64; 3]>,
+    /// The reaction moment [N m] about the support node.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub support_reaction_moment_n_m: Option<[f64; 3]>,
+    /// A free structure's (inertia relief): the acceleration of its centre of mass [m/s²],
+    /// global axes — (ΣF)/m of the air loads and the weight.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub acceleration_m_s2: Option<[f64; 3]>,
+    /// A free structure's angular acceleration [rad/s²], global axes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub angular_acceleration_rad_s2: Option<[f64; 3]>,
     /// Largest displacement of each component [m], in component order.
     pub components: Vec<ComponentDisplacement>,
 }
@@ -166,22 +175,27 @@ pub struct ComponentDisplacement {
 fn vehicle_structure_summary(
     vehicle: &Vehicle,
     joined: Option<&(NodalLoads, NodalDisplacements)>,
+    acceleration: Option<&flexaero_struct::beam::RigidAcceleration>,
 ) -> Result<Option<VehicleStructureSummary>, FlexaeroError> {
     let (Some(structure), Some((loads, u))) = (&vehicle.lattice.joined, joined) else {
         return Ok(None);
     };
     let model = &structure.model;
     let props = flexaero_struct::MassProperties::of(model, &structure.masses);
-    let solver = flexaero_struct::LinearBeamSolver::new(model).map_err(|source| {
-        FlexaeroError::Structure {
-            surface: "vehicle structure".into(),
-            source,
-        }
-    })?;
-    let reactions = solver.reactions(loads, u);
-    let at = model.nodes[solver.support_node()];
-    let (force, moment) = reactions.resultant(&model.nodes, &at);
     let v3 = |v: Vec3| [v.x, v.y, v.z];
+    let reaction = if model.support == flexaero_struct::Support::Free {
+        None
+    } else {
+        let solver = flexaero_struct::LinearBeamSolver::new(model).map_err(|source| {
+            FlexaeroError::Structure {
+                surface: "vehicle structure".into(),
+                source,
+            }
+        })?;
+        let reactions = solver.reactions(loads, u);
+        let at = model.nodes[solver.support_node()];
+        Some(reactions.resultant(&model.nodes, &at))
+    };
     let components = vehicle
         .components
         .iter()
@@ -203,8 +217,10 @@ fn vehicle_structure_summary(
         mass_kg: props.mass,
         centre_of_gravity_m: v3(props.centre_of_gravity),
         inertia_kg_m2: [0, 1, 2].map(|r| [0, 1, 2].map(|c| inertia[(r, c)])),
-        support_reaction_force_n: v3(force),
-        support_reaction_moment_n_m: v3(moment),
+        support_reaction_force_n: reaction.map(|(f, _)| v3(f)),
+        support_reaction_moment_n_m: reaction.map(|(_, m)| v3(m)),
+        acceleration_m_s2: acceleration.map(|a| v3(a.linear)),
+        angular_acceleration_rad_s2: acceleration.map(|a| v3(a.angular)),
         components,
     }))
 }
@@ -281,7 +297,11 @@ pub fn reduce_vlm(
         solution.loop_evaluations,
     )?;
     let summary = StaticSummary {
-        vehicle_structure: vehicle_structure_summary(vehicle, solution.joined.as_ref())?,
+        vehicle_structure: vehicle_structure_summary(
+            vehicle,
+            solution.joined.as_ref(),
+            solution.acceleration.as_ref(),
+        )?,
         ..summary
     };
     Ok(StaticResult {

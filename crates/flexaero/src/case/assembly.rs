@@ -120,18 +120,36 @@ pub enum SupportKindCase {
     /// static analysis).
     #[default]
     Clamped,
-    /// Nothing fixed (free–free modes; a static solution of a free vehicle needs inertia
-    /// relief and is refused).
+    /// Nothing fixed: free–free modes; a static analysis balances the loads by the
+    /// rigid-body accelerations they cause (inertia relief).
     Free,
+}
+
+/// How a free structure's loads are balanced (`[support] inertia_relief`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "kebab-case")]
+pub enum ReliefCase {
+    /// The rigid-body accelerations from Φᵀ M Φ a = Φᵀ f, the elastic shape in the mean
+    /// axes (Nastran's inertia relief without SUPORT).
+    #[default]
+    Direct,
+    /// The airship study's iteration: the reaction at a reference node turned into
+    /// accelerations (a = R_F/m, ω̇ = Θ⁻¹ M_R) until it vanishes (relative 1e-12, at most 20
+    /// iterations); the same result as "direct".
+    Iterative,
 }
 
 /// The support of the joined vehicle structure (`[support]`), given once.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct SupportCase {
-    /// "clamped" (default) or "free".
+    /// "clamped" (default) or "free" (a static analysis balances the free structure's loads
+    /// by inertia relief; the modes study leaves it free–free).
     #[serde(default)]
     pub kind: SupportKindCase,
+    /// For kind = "free": "direct" (default) or "iterative" inertia relief.
+    #[serde(default)]
+    pub inertia_relief: ReliefCase,
     /// The component whose node is clamped (`kind = "clamped"`).
     #[serde(default)]
     pub component: Option<String>,
@@ -301,6 +319,14 @@ impl SupportCase {
                 };
                 for (k, v) in p.iter().enumerate() {
                     check_finite(&format!("{at}.near_m[{k}]"), *v)?;
+                }
+                if self.inertia_relief != ReliefCase::Direct {
+                    return Err(FlexaeroError::Invalid {
+                        key: format!("{at}.inertia_relief"),
+                        reason: "applies to kind = \"free\"; a clamped structure's support \
+                                 carries the unbalanced load"
+                            .into(),
+                    });
                 }
             }
             SupportKindCase::Free => {

@@ -30,7 +30,8 @@ pub use aero::{
     PanelRelaxationCase, PanelSolverKind,
 };
 pub use assembly::{
-    BeamComponent, BeamPointMass, JointCase, JointKindCase, SupportCase, SupportKindCase,
+    BeamComponent, BeamPointMass, JointCase, JointKindCase, ReliefCase, SupportCase,
+    SupportKindCase,
 };
 pub use body::{Body, BodyKind, BodyShape, MeshFormat, RevolutionProfile};
 use check::{check, check_count, check_finite, closed, open_closed};

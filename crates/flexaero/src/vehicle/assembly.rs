@@ -20,7 +20,14 @@ use serde::Serialize;
 
 use super::structure::SurfaceStructure;
 use crate::FlexaeroError;
-use crate::case::{BeamComponent, Case, JointKindCase, SupportKindCase};
+use crate::case::{BeamComponent, Case, JointKindCase, ReliefCase, SupportKindCase};
+use flexaero_struct::beam::ReliefMethod;
+
+/// Relative reaction at which the iterative inertia relief stops (the iteration reaches the
+/// direct solution to round-off in two iterations with the consistent mass).
+pub const RELIEF_TOLERANCE: f64 = 1e-12;
+/// Largest number of iterations of the iterative inertia relief.
+pub const RELIEF_ITERATIONS: usize = 20;
 
 /// What a component of the joined structure is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -302,6 +309,13 @@ pub fn build_vehicle_structure(
             weight: weights.first().is_some_and(|(_, w)| *w),
             masses,
             applied_loads: NodalLoads::zeros(n_nodes),
+            inertia_relief: match support.inertia_relief {
+                ReliefCase::Direct => ReliefMethod::Direct,
+                ReliefCase::Iterative => ReliefMethod::Iterative {
+                    tolerance: RELIEF_TOLERANCE,
+                    max_iterations: RELIEF_ITERATIONS,
+                },
+            },
         },
         components,
     })
