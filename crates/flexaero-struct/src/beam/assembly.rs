@@ -17,12 +17,14 @@
 //! Cost: the pattern O(nnz); the values O(n_elements): per element the local stiffness, its
 //! congruent transformation by 3 × 3 blocks (Λᵀ k_IJ Λ for the non-zero blocks, a quarter of
 //! the flops of the 12 × 12 products Tᵀ k T and the same numbers) and 144 additions at
-//! offsets looked up once per node block, ≈ 0.5 µs per element on the 2-core EPYC.
+//! offsets found once per node block. [`StiffnessScatter`] keeps those offsets (and, for the
+//! linear solver, the destinations in the reduced K_ff) for repeated assemblies on one
+//! topology: ≈ 0.35 µs per element for K and K_ff together on the 2-core EPYC.
 
 use super::element::Matrix12;
 use super::{BeamElementKind, BeamModel};
-use faer::Mat;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, SymbolicSparseColMatRef};
+use faer::{Mat, Side};
 use nalgebra::Matrix3;
 
 /// Calls `add(row, col, value)` for every non-zero contribution of every element to the global
@@ -162,7 +164,8 @@ pub fn stiffness_pattern<E: BeamElementKind>(model: &BeamModel<E>) -> SymbolicSp
 /// Writes the values of the global stiffness of `model` into `values`, laid out on `pattern`
 /// (from [`stiffness_pattern`] of a model of the same topology): `values` is zeroed, then every
 /// element's 6 × 6 node blocks are added at their entries, in element order — the contributions
-/// of [`assemble_stiffness_into`], summed in the same order.
+/// of [`assemble_stiffness_into`], summed in the same order ([`StiffnessScatter`], built for
+/// the one call).
 ///
 /// The model must be valid ([`BeamModel::validate`]; degenerate elements are skipped). Panics
 /// if `values.len()` differs from the pattern's entry count or if an element joins two nodes
@@ -177,59 +180,257 @@ pub fn assemble_stiffness_values_into<E: BeamElementKind>(
         pattern.row_idx().len(),
         "values do not fit the pattern"
     );
-    let (col_ptr, row_idx) = (pattern.col_ptr(), pattern.row_idx());
-    values.fill(0.0);
-    // Every column of a node holds the same rows: the offset of each end's row block in the
-    // columns of each end, [column end][row end].
-    let offsets_of = |nodes: [usize; 2]| {
-        let mut offsets = [[0usize; 2]; 2];
-        for (b, &nb) in nodes.iter().enumerate() {
-            let rows = &row_idx[col_ptr[6 * nb]..col_ptr[6 * nb + 1]];
-            for (a, &na) in nodes.iter().enumerate() {
-                let offset = rows.partition_point(|&r| r < 6 * na);
-                assert!(
-                    rows.get(offset) == Some(&(6 * na)),
-                    "nodes {na} and {nb} are not joined in the stiffness pattern"
-                );
-                offsets[b][a] = offset;
-            }
-        }
-        offsets
-    };
-    for e in 0..model.elements.len() {
-        let nodes = model.elements[e].nodes();
-        let offsets = offsets_of(nodes);
-        let found = element_blocks(model, e, |bi, bj, block| {
-            let (a, b) = (bi / 2, bj / 2);
-            let (i0, j0) = (3 * (bi % 2), 3 * (bj % 2));
-            for j in 0..3 {
-                let start = col_ptr[6 * nodes[b] + j0 + j] + offsets[b][a] + i0;
-                for (v, &kij) in values[start..start + 3]
-                    .iter_mut()
-                    .zip(block.column(j).iter())
-                {
-                    *v += kij;
-                }
-            }
-        });
-        debug_assert!(
-            found.is_some(),
-            "element {e} is degenerate: validate the model first"
+    StiffnessScatter::new(model, pattern, None).assemble(model, values, &mut []);
+}
+
+/// The reduced stiffness a [`StiffnessScatter`] fills besides K: the stored entries of K_ff
+/// (rows and columns the free DOFs, renumbered), on one triangle.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ReducedTarget<'a> {
+    /// The pattern of K_ff (sorted rows), the triangle `side`.
+    pub(crate) pattern: SymbolicSparseColMatRef<'a, usize>,
+    /// The reduced index of every global DOF, `usize::MAX` for one not in K_ff. The free DOFs
+    /// of a node must have consecutive reduced indices, ascending with the component (as
+    /// [`super::solve::elimination_order`] numbers them).
+    pub(crate) position: &'a [usize],
+    /// The triangle of K_ff stored.
+    pub(crate) side: Side,
+}
+
+/// Where the stiffness blocks of one contributor (an element, or an elastic joint) between
+/// the nodes \[n₀, n₁\] go, indexed `[b][a]`: the node block of the rows of n_a and the
+/// columns of n_b; `[b][a][c]` for its column of DOF 6 n_b + c.
+#[derive(Debug, Clone, Copy, Default)]
+struct BlockDestinations {
+    /// The index in K's values of the entry (6 n_a, 6 n_b); column c of the node block starts
+    /// `c × k_stride[b]` further on (every column of a node holds the same rows).
+    k: [[u32; 2]; 2],
+    /// The length of n_b's columns of K.
+    k_stride: [u32; 2],
+    /// The index in K_ff's values of the first stored row of n_a in the column of DOF
+    /// 6 n_b + c (meaningless where `ff_rows` is 0).
+    ff: [[[u32; 6]; 2]; 2],
+    /// Which rows 6 n_a + r of that column K_ff stores (bit r): free, and on the stored
+    /// triangle; they lie consecutively from `ff`, in ascending r. 0 for a column of a fixed
+    /// or dependent DOF, or a node block off the triangle.
+    ff_rows: [[[u8; 6]; 2]; 2],
+}
+
+/// The scatter of the direct stiffness method with its destinations precomputed: for every
+/// element and every elastic joint (in model order) and each of its four 6 × 6 node blocks,
+/// the start of the block's columns in K's values (the offsets that
+/// [`assemble_stiffness_values_into`] would otherwise search for) and, with a
+/// [`ReducedTarget`], the start and the stored rows of the block's part of every column of
+/// the reduced K_ff. [`StiffnessScatter::assemble`] then adds each 3 × 3 block of
+/// [`element_blocks`] (and each column of an elastic joint's matrix) into K and straight into
+/// K_ff — no lookup per element and no gather K → K_ff afterwards.
+///
+/// Every entry of K_ff is the entry of K of the same DOFs and receives the same contributions
+/// in the same order (elements, then elastic joints, from +0), so it is the same number, to
+/// the bit, as gathering it from K. 144 bytes per contributor; it depends only on the
+/// topology, the free DOFs and their order.
+#[derive(Debug, Clone)]
+pub(crate) struct StiffnessScatter {
+    /// Elements first, then the elastic joints.
+    destinations: Vec<BlockDestinations>,
+    k_len: usize,
+    /// The number of stored entries of K_ff; `None` without a reduced target.
+    k_ff_len: Option<usize>,
+}
+
+impl StiffnessScatter {
+    /// The destinations of the blocks of `model` (valid, [`BeamModel::validate`]) on the
+    /// pattern `k` of [`stiffness_pattern`] and, if given, in `reduced`.
+    ///
+    /// Panics if an element or elastic joint joins two nodes `k` does not join (another
+    /// topology), if a row of `reduced` is missing from its pattern, or if K has 2³² entries
+    /// or more.
+    pub(crate) fn new<E: BeamElementKind>(
+        model: &BeamModel<E>,
+        k: SymbolicSparseColMatRef<'_, usize>,
+        reduced: Option<ReducedTarget<'_>>,
+    ) -> Self {
+        let (col_ptr, row_idx) = (k.col_ptr(), k.row_idx());
+        assert!(
+            u32::try_from(row_idx.len()).is_ok(),
+            "a stiffness pattern of 2³² entries or more"
         );
+        // Every index below is one of K's or of K_ff's entries, fewer than K's.
+        let index = |i: usize| i as u32;
+        let elastic = model
+            .joints
+            .iter()
+            .filter(|j| j.kind != super::JointKind::Rigid)
+            .map(|j| j.nodes);
+        let destinations = model
+            .elements
+            .iter()
+            .map(|el| el.nodes())
+            .chain(elastic)
+            .map(|nodes| {
+                let mut d = BlockDestinations::default();
+                for (b, &nb) in nodes.iter().enumerate() {
+                    let column = col_ptr[6 * nb];
+                    let rows = &row_idx[column..col_ptr[6 * nb + 1]];
+                    d.k_stride[b] = index(rows.len());
+                    for (a, &na) in nodes.iter().enumerate() {
+                        let offset = rows.partition_point(|&r| r < 6 * na);
+                        assert!(
+                            rows.get(offset) == Some(&(6 * na)),
+                            "nodes {na} and {nb} are not joined in the stiffness pattern"
+                        );
+                        d.k[b][a] = index(column + offset);
+                        if let Some(target) = &reduced {
+                            for c in 0..6 {
+                                let (start, rows) = target.rows_of(6 * na, 6 * nb + c);
+                                d.ff[b][a][c] = index(start);
+                                d.ff_rows[b][a][c] = rows;
+                            }
+                        }
+                    }
+                }
+                d
+            })
+            .collect();
+        Self {
+            destinations,
+            k_len: row_idx.len(),
+            k_ff_len: reduced.map(|target| target.pattern.row_idx().len()),
+        }
     }
-    for (joint, kj) in elastic_joints(model) {
-        let offsets = offsets_of(joint.nodes);
-        for (b, &nb) in joint.nodes.iter().enumerate() {
-            for j in 0..6 {
-                let column = col_ptr[6 * nb + j];
-                for a in 0..2 {
-                    let start = column + offsets[b][a];
-                    for (i, v) in values[start..start + 6].iter_mut().enumerate() {
-                        *v += kj[(6 * a + i, 6 * b + j)];
+
+    /// Writes the stiffness of `model` (the topology the scatter was built for, valid) into
+    /// `k_values` on K's pattern and, for a scatter with a reduced target, into `k_ff_values`
+    /// on K_ff's pattern (left untouched otherwise): both are zeroed, then the contributions of
+    /// [`assemble_stiffness_into`] are added in the same order (elements, then elastic joints).
+    ///
+    /// Panics if a slice does not fit its pattern or the model has another number of elements
+    /// or elastic joints.
+    pub(crate) fn assemble<E: BeamElementKind>(
+        &self,
+        model: &BeamModel<E>,
+        k_values: &mut [f64],
+        k_ff_values: &mut [f64],
+    ) {
+        assert_eq!(k_values.len(), self.k_len, "values do not fit the pattern");
+        k_values.fill(0.0);
+        let k_ff_values = match self.k_ff_len {
+            Some(len) => {
+                assert_eq!(
+                    k_ff_values.len(),
+                    len,
+                    "values do not fit the reduced pattern"
+                );
+                k_ff_values.fill(0.0);
+                k_ff_values
+            }
+            None => &mut [],
+        };
+        let n_elements = model.elements.len();
+        let (elements, joints) = self.destinations.split_at(n_elements);
+        for (e, d) in elements.iter().enumerate() {
+            let found = element_blocks(model, e, |bi, bj, block| {
+                let (a, b) = (bi / 2, bj / 2);
+                let (i0, j0) = (3 * (bi % 2), 3 * (bj % 2));
+                for j in 0..3 {
+                    let c = j0 + j;
+                    let column = block.column(j);
+                    let start = d.k[b][a] as usize + c * d.k_stride[b] as usize + i0;
+                    for (v, &kij) in k_values[start..start + 3].iter_mut().zip(column.iter()) {
+                        *v += kij;
+                    }
+                    let rows = d.ff_rows[b][a][c];
+                    let half = (rows >> i0) & 0b111;
+                    if half == 0 {
+                        continue;
+                    }
+                    // The stored rows of this node block before row i0.
+                    let before = (rows & ((1 << i0) - 1)).count_ones() as usize;
+                    let mut p = d.ff[b][a][c] as usize + before;
+                    if half == 0b111 {
+                        for (v, &kij) in k_ff_values[p..p + 3].iter_mut().zip(column.iter()) {
+                            *v += kij;
+                        }
+                    } else {
+                        for (i, &kij) in column.iter().enumerate() {
+                            if half & (1 << i) != 0 {
+                                k_ff_values[p] += kij;
+                                p += 1;
+                            }
+                        }
+                    }
+                }
+            });
+            debug_assert!(
+                found.is_some(),
+                "element {e} is degenerate: validate the model first"
+            );
+        }
+        let mut elastic = elastic_joints(model);
+        for d in joints {
+            let (_, kj) = elastic
+                .next()
+                .expect("the elastic joints the scatter was built for");
+            for b in 0..2 {
+                for c in 0..6 {
+                    for a in 0..2 {
+                        let start = d.k[b][a] as usize + c * d.k_stride[b] as usize;
+                        for (i, v) in k_values[start..start + 6].iter_mut().enumerate() {
+                            *v += kj[(6 * a + i, 6 * b + c)];
+                        }
+                        let rows = d.ff_rows[b][a][c];
+                        let stored = (0..6).filter(|i| rows & (1 << i) != 0);
+                        for (p, i) in (d.ff[b][a][c] as usize..).zip(stored) {
+                            k_ff_values[p] += kj[(6 * a + i, 6 * b + c)];
+                        }
                     }
                 }
             }
         }
+        assert!(
+            elastic.next().is_none(),
+            "more elastic joints than the scatter was built for"
+        );
+    }
+}
+
+impl ReducedTarget<'_> {
+    /// The stored rows of K_ff among the global rows `row0..row0 + 6` (one node's) in the column
+    /// of global DOF `col`: the index of the first in K_ff's values and the rows as bits
+    /// (bit r: row0 + r); `(0, 0)` if none.
+    fn rows_of(&self, row0: usize, col: usize) -> (usize, u8) {
+        let jj = self.position[col];
+        if jj == usize::MAX {
+            return (0, 0);
+        }
+        let kept = |r: usize| {
+            let ii = self.position[row0 + r];
+            ii != usize::MAX
+                && match self.side {
+                    Side::Upper => ii <= jj,
+                    Side::Lower => ii >= jj,
+                }
+        };
+        let rows = (0..6)
+            .filter(|&r| kept(r))
+            .fold(0u8, |bits, r| bits | (1 << r));
+        if rows == 0 {
+            return (0, 0);
+        }
+        let (col_ptr, row_idx) = (self.pattern.col_ptr(), self.pattern.row_idx());
+        let first = self.position[row0 + rows.trailing_zeros() as usize];
+        let column = &row_idx[col_ptr[jj]..col_ptr[jj + 1]];
+        let offset = column.partition_point(|&ii| ii < first);
+        // The stored rows must follow each other in the column: consecutive reduced indices.
+        for (k, r) in (0..6).filter(|&r| rows & (1 << r) != 0).enumerate() {
+            assert!(
+                column.get(offset + k) == Some(&self.position[row0 + r])
+                    && self.position[row0 + r] == first + k,
+                "row {} of column {col} is not where the reduced pattern keeps it",
+                row0 + r
+            );
+        }
+        (col_ptr[jj] + offset, rows)
     }
 }
 

@@ -168,6 +168,15 @@ impl DofMap {
             parent[b] = Some((j, a));
         }
         let identity = parent.iter().all(Option::is_none);
+        if identity {
+            // T = I: one term per DOF, without the per-node resolution below.
+            return Ok(Self {
+                ptr: (0..=6 * n).collect(),
+                terms: (0..6 * n).map(|d| (d, 1.0)).collect(),
+                master: (0..n).collect(),
+                identity,
+            });
+        }
         // Resolve each dependent node after its parent: depth-first with a state per node.
         let mut expansion: Vec<Option<NodeExpansion>> = vec![None; n];
         let mut master = (0..n).collect::<Vec<_>>();

@@ -343,6 +343,21 @@ impl<E: BeamElementKind> BeamModel<E> {
     /// the support node (to node 0 when free; otherwise K would be singular, or a free
     /// structure would have more than six rigid-body modes).
     pub fn validate(&self) -> Result<(), StructError> {
+        self.validate_values()?;
+        DofMap::new(&self.nodes, &self.joints)?;
+        // A free structure must be connected too (else it has more than six rigid modes).
+        let support_node = self.support.node().unwrap_or(0);
+        if let Some(node) = self.first_unconnected_node(support_node) {
+            return Err(StructError::Disconnected { node, support_node });
+        }
+        Ok(())
+    }
+
+    /// The checks of [`BeamModel::validate`] that depend on values (coordinates, lengths,
+    /// orientations, sections, springs, node indices) and not only on the topology: what a
+    /// model of an already validated topology needs (`LinearBeamSolver::refactor` checks the
+    /// topology itself, so connectivity and the rigid-joint structure are unchanged).
+    pub(crate) fn validate_values(&self) -> Result<(), StructError> {
         let n = self.nodes.len();
         if n == 0 {
             return Err(StructError::Empty { what: "nodes" });
@@ -432,12 +447,6 @@ impl<E: BeamElementKind> BeamModel<E> {
                     ),
                 });
             }
-        }
-        DofMap::new(&self.nodes, &self.joints)?;
-        // A free structure must be connected too (else it has more than six rigid modes).
-        let support_node = self.support.node().unwrap_or(0);
-        if let Some(node) = self.first_unconnected_node(support_node) {
-            return Err(StructError::Disconnected { node, support_node });
         }
         Ok(())
     }

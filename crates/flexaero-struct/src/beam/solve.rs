@@ -21,23 +21,35 @@
 //!   (a mechanism, a section whose stiffness underflows) is reported as
 //!   [`StructError::SingularStiffness`] naming the global DOF of the first pivot L_ii² that is
 //!   not positive or below 1e-14 (K_ff)_ii, in elimination order.
-//! - **Reuse.** [`LinearBeamSolver::new`] builds the patterns of K and K_ff, the index map
-//!   between them, the ordering and the symbolic factorisation (shared by clones through an
-//!   `Arc`); [`LinearBeamSolver::refactor`] keeps all of them for a model of the same
-//!   topology and only recomputes the element matrices, the values of K and K_ff and the
-//!   numeric factor, into kept value buffers (faer's factorisation scratch and the pivot
-//!   check's diagonal are the only allocations left).
+//! - **Reuse.** [`LinearBeamSolver::new`] builds the patterns of K and K_ff, the ordering, the
+//!   symbolic factorisation and a scatter plan (`assembly::StiffnessScatter`; the
+//!   last two shared by clones through an `Arc`): for every element and elastic joint and each
+//!   of its four 6 × 6 node blocks, the start of the block's columns in K's values and, without
+//!   rigid joints, the start and the stored rows (a 6-bit mask: free DOFs on the factored
+//!   triangle) of its part of each column of P K_ff Pᵀ — 144 bytes per element.
+//!   [`LinearBeamSolver::refactor`] keeps all of them for a model of the same topology and
+//!   only recomputes the element blocks Λᵀ k_IJ Λ and adds each 3 × 3 block straight into K
+//!   and into K_ff in one pass (no offset search, no K → K_ff gather), then the
+//!   numeric factor, into kept value buffers and faer's kept scratch memory: it allocates
+//!   nothing but what [`BeamModel::validate`] does. Every entry of K_ff receives the
+//!   contributions of its entry of K in the same order (elements, then elastic joints), so the
+//!   values and the factor are those of the gather, to the bit. With rigid joints K_ff = Tᵀ K T
+//!   is still gathered from K through the weighted terms of the new offsets.
 //!
-//! Cost, n elements in a chain: assembly O(n) (about a third of a refactorisation); symbolic
-//! analysis O(nnz(L)); numeric factorisation O(Σ_j c_j²) ≈ 6 n × 10² flops (c_j the entries of
-//! column j of L); each solve 4 nnz(L) flops. Measured (docs/benchmarks.md, "Sparse beam
-//! stiffness"): 200 elements build in ≈ 0.45 ms (dense Cholesky: 19 ms), 2 000 elements
-//! build in ≈ 10 ms, refactor in ≈ 2.7–3.4 ms and solve in ≈ 0.24 ms.
+//! Cost, n elements in a chain: assembly O(n); symbolic analysis O(nnz(L)); numeric
+//! factorisation O(Σ_j c_j²) ≈ 6 n × 10² flops (c_j the entries of column j of L); each solve
+//! 4 nnz(L) flops. A 2 000-element refactorisation (min of 200 calls, 2-core EPYC): faer's
+//! numeric factorisation ≈ 1.05 ms, [`BeamModel::validate`] ≈ 0.45 ms (nearly all of it
+//! building the rigid-joint map, [`DofMap::new`], even without rigid joints), the element
+//! blocks ≈ 0.4 ms and their scatter into K and K_ff ≈ 0.3 ms. Measured (docs/benchmarks.md,
+//! "Sparse beam stiffness"): 200 elements build in ≈ 0.45 ms (dense Cholesky: 19 ms),
+//! 2 000 elements build in ≈ 10 ms and solve in ≈ 0.24 ms; their refactorisation figures are
+//! in that table.
 
-use super::assembly::{assemble_stiffness_values_into, stiffness_pattern};
+use super::assembly::{ReducedTarget, StiffnessScatter, stiffness_pattern};
 use super::{BeamElementKind, BeamModel, DofMap, JointKind, Support};
 use crate::{NodalDisplacements, NodalLoads, StructError};
-use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::llt::factor::LltError;
 use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
@@ -80,8 +92,13 @@ pub struct LinearBeamSolver {
     /// factorisation reads) and its values.
     k_ff_pattern: SymbolicSparseColMat<usize>,
     k_ff_values: Vec<f64>,
-    /// For each stored entry of K_ff, where its value comes from in `k_values`.
-    k_ff_source: ReducedSource,
+    /// The destinations of every element's and elastic joint's stiffness blocks in
+    /// `k_values` and, without rigid joints, in `k_ff_values` (shared by clones, kept by
+    /// `refactor`).
+    scatter: Arc<StiffnessScatter>,
+    /// With rigid joints, where each stored entry of K_ff = Tᵀ K T comes from in `k_values`
+    /// (gathered after the assembly of K); `None` without: `scatter` assembles K_ff itself.
+    k_ff_source: Option<ReducedSource>,
     /// The ordering and the pattern of the factor, shared by clones and kept by `refactor`.
     symbolic: Arc<SymbolicCholesky<usize>>,
     /// The numeric values of L on `symbolic`.
@@ -90,6 +107,8 @@ pub struct LinearBeamSolver {
     /// fills them and swaps them in on success, so that it allocates no value arrays and an
     /// error leaves the solver as it was.
     spare: [Vec<f64>; 3],
+    /// faer's scratch memory for `refactor`'s numeric factorisation.
+    scratch: FactorScratch,
     /// Node positions, for reactions.
     nodes: Vec<flexaero_core::Vec3>,
 }
@@ -123,8 +142,6 @@ impl LinearBeamSolver {
         }
         let n_nodes = model.nodes.len();
         let pattern = stiffness_pattern(model);
-        let mut k_values = vec![0.0; pattern.row_idx().len()];
-        assemble_stiffness_values_into(model, pattern.as_ref(), &mut k_values);
         let map = DofMap::new(&model.nodes, &model.joints)?;
         let free = elimination_order(
             pattern.as_ref(),
@@ -147,17 +164,39 @@ impl LinearBeamSolver {
             params,
         )
         .expect("symbolic Cholesky of the beam stiffness (out of memory or index overflow)");
-        if factor_side(&symbolic) == Side::Lower {
+        let side = factor_side(&symbolic);
+        if side == Side::Lower {
             (k_ff_pattern, k_ff_source) =
                 reduced_pattern(pattern.as_ref(), &free, Side::Lower, &map);
         }
-        let k_ff_values = k_ff_source.gathered(&k_values);
+        let position = positions(&free, 6 * n_nodes);
+        let scatter = StiffnessScatter::new(
+            model,
+            pattern.as_ref(),
+            map.is_identity().then_some(ReducedTarget {
+                pattern: k_ff_pattern.as_ref(),
+                position: &position,
+                side,
+            }),
+        );
+        let k_ff_source = (!map.is_identity()).then_some(k_ff_source);
+        let mut k_values = vec![0.0; pattern.row_idx().len()];
+        let mut k_ff_values = vec![0.0; k_ff_pattern.row_idx().len()];
+        assemble(
+            &scatter,
+            k_ff_source.as_ref(),
+            model,
+            &mut k_values,
+            &mut k_ff_values,
+        );
         let mut l_values = vec![0.0; symbolic.len_val()];
-        factor_numeric(
+        let mut scratch = FactorScratch::new(&symbolic);
+        factor_numeric_in(
             &symbolic,
             SparseColMatRef::new(k_ff_pattern.as_ref(), &k_ff_values),
             &free,
             &mut l_values,
+            &mut scratch,
         )?;
         let spare = [
             vec![0.0; k_values.len()],
@@ -169,17 +208,19 @@ impl LinearBeamSolver {
             support: model.support,
             element_nodes: model.elements.iter().map(|e| e.nodes()).collect(),
             joint_nodes: joint_topology(model),
-            position: positions(&free, 6 * n_nodes),
+            position,
             free,
             map,
             k_pattern: pattern,
             k_values,
             k_ff_pattern,
             k_ff_values,
+            scatter: Arc::new(scatter),
             k_ff_source,
             symbolic: Arc::new(symbolic),
             l_values,
             spare,
+            scratch,
             nodes: model.nodes.clone(),
         })
     }
@@ -198,30 +239,44 @@ impl LinearBeamSolver {
         &mut self,
         model: &BeamModel<E>,
     ) -> Result<(), StructError> {
-        model.validate()?;
+        // The topology first: with it unchanged, connectivity and the rigid-joint structure
+        // are those `new` validated, and only the values need checking.
         self.check_topology(model)?;
-        if !self.map.is_identity() {
-            // The offsets of the rigid joints follow the nodes: the same pattern, new weights.
-            let map = DofMap::new(&model.nodes, &model.joints)?;
-            let side = factor_side(&self.symbolic);
-            let (pattern, source) =
-                reduced_pattern(self.k_pattern.as_ref(), &self.free, side, &map);
-            debug_assert_eq!(pattern.row_idx(), self.k_ff_pattern.row_idx());
-            self.map = map;
-            self.k_ff_source = source;
-        }
+        model.validate_values()?;
+        // With rigid joints the offsets follow the nodes: the same pattern, new weights.
+        let rigid = match self.k_ff_source {
+            Some(_) => {
+                let map = DofMap::new(&model.nodes, &model.joints)?;
+                let side = factor_side(&self.symbolic);
+                let (pattern, source) =
+                    reduced_pattern(self.k_pattern.as_ref(), &self.free, side, &map);
+                debug_assert_eq!(pattern.row_idx(), self.k_ff_pattern.row_idx());
+                Some((map, source))
+            }
+            None => None,
+        };
         let [k_values, k_ff_values, l_values] = &mut self.spare;
-        assemble_stiffness_values_into(model, self.k_pattern.as_ref(), k_values);
-        self.k_ff_source.gather(k_values, k_ff_values);
-        factor_numeric(
+        assemble(
+            &self.scatter,
+            rigid.as_ref().map(|(_, source)| source),
+            model,
+            k_values,
+            k_ff_values,
+        );
+        factor_numeric_in(
             &self.symbolic,
             SparseColMatRef::new(self.k_ff_pattern.as_ref(), k_ff_values),
             &self.free,
             l_values,
+            &mut self.scratch,
         )?;
         std::mem::swap(&mut self.k_values, k_values);
         std::mem::swap(&mut self.k_ff_values, k_ff_values);
         std::mem::swap(&mut self.l_values, l_values);
+        if let Some((map, source)) = rigid {
+            self.map = map;
+            self.k_ff_source = Some(source);
+        }
         self.nodes.clone_from(&model.nodes);
         Ok(())
     }
@@ -462,6 +517,21 @@ impl LinearBeamSolver {
     /// The node positions the solver was built for \[m\].
     pub fn nodes(&self) -> &[flexaero_core::Vec3] {
         &self.nodes
+    }
+}
+
+/// Writes K into `k_values` and K_ff into `k_ff_values`: K_ff by the scatter itself without
+/// rigid joints, else gathered from K through `rigid` (Tᵀ K T).
+fn assemble<E: BeamElementKind>(
+    scatter: &StiffnessScatter,
+    rigid: Option<&ReducedSource>,
+    model: &BeamModel<E>,
+    k_values: &mut [f64],
+    k_ff_values: &mut [f64],
+) {
+    scatter.assemble(model, k_values, k_ff_values);
+    if let Some(source) = rigid {
+        source.gather(k_values, k_ff_values);
     }
 }
 
@@ -733,17 +803,62 @@ pub(crate) fn factor_numeric(
     free: &[usize],
     l_values: &mut [f64],
 ) -> Result<(), StructError> {
+    let mut scratch = FactorScratch::new(symbolic);
+    factor_numeric_in(symbolic, k_ff, free, l_values, &mut scratch)
+}
+
+/// faer's scratch memory for the numeric factorisation on one symbolic factorisation, kept
+/// by the solver so that a refactorisation allocates (and first touches) none. A clone gets
+/// its own buffer of the same size.
+struct FactorScratch {
+    req: StackReq,
+    buffer: MemBuffer,
+}
+
+impl FactorScratch {
+    fn new(symbolic: &SymbolicCholesky<usize>) -> Self {
+        let req = symbolic.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default());
+        Self {
+            req,
+            buffer: MemBuffer::new(req),
+        }
+    }
+}
+
+impl Clone for FactorScratch {
+    fn clone(&self) -> Self {
+        Self {
+            req: self.req,
+            buffer: MemBuffer::new(self.req),
+        }
+    }
+}
+
+impl std::fmt::Debug for FactorScratch {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("FactorScratch")
+            .field("bytes", &self.req.unaligned_bytes_required())
+            .finish()
+    }
+}
+
+/// [`factor_numeric`] in kept scratch memory (of [`FactorScratch::new`] for `symbolic`).
+fn factor_numeric_in(
+    symbolic: &SymbolicCholesky<usize>,
+    k_ff: SparseColMatRef<'_, usize, f64>,
+    free: &[usize],
+    l_values: &mut [f64],
+    scratch: &mut FactorScratch,
+) -> Result<(), StructError> {
     let par = Par::Seq;
     let side = factor_side(symbolic);
-    let mut mem =
-        MemBuffer::new(symbolic.factorize_numeric_llt_scratch::<f64>(par, Default::default()));
     let result = symbolic.factorize_numeric_llt(
         l_values,
         k_ff,
         side,
         Default::default(),
         par,
-        MemStack::new(&mut mem),
+        MemStack::new(&mut scratch.buffer),
         Default::default(),
     );
     if let Err(LltError::NonPositivePivot { index }) = result {
@@ -758,7 +873,7 @@ pub(crate) fn factor_numeric(
         });
     }
     let (col_ptr, values) = (k_ff.col_ptr(), k_ff.val());
-    for (i, &l_ii) in factor_diagonal(symbolic, l_values).iter().enumerate() {
+    let check = |(i, l_ii): (usize, f64)| {
         // Sorted rows: the diagonal is the last entry of an upper column, the first of a lower.
         let k_ii = match side {
             Side::Upper => values[col_ptr[i + 1] - 1],
@@ -766,10 +881,23 @@ pub(crate) fn factor_numeric(
         };
         let pivot = l_ii * l_ii;
         if pivot.is_nan() || pivot <= PIVOT_RATIO_MIN * k_ii {
-            return Err(StructError::SingularStiffness { dof: free[i] });
+            Err(StructError::SingularStiffness { dof: free[i] })
+        } else {
+            Ok(())
         }
+    };
+    match symbolic.raw() {
+        // Each column of a simplicial factor starts with its diagonal entry.
+        SymbolicCholeskyRaw::Simplicial(s) => s.col_ptr()[..s.ncols()]
+            .iter()
+            .map(|&p| l_values[p])
+            .enumerate()
+            .try_for_each(check),
+        SymbolicCholeskyRaw::Supernodal(_) => factor_diagonal(symbolic, l_values)
+            .into_iter()
+            .enumerate()
+            .try_for_each(check),
     }
-    Ok(())
 }
 
 /// The diagonal of L in elimination order.
@@ -981,6 +1109,58 @@ pub(crate) mod tests {
                 &LinearBeamSolver::new(&model).unwrap().solve(&f).unwrap(),
             );
             assert!(d < 1e-12, "{d:e}");
+        }
+    }
+
+    #[test]
+    fn the_scatter_assembles_k_ff_to_the_bit_of_the_gather_from_k() {
+        // Supports with partly free nodes, an elastic joint (its own node blocks), a rigid one
+        // (the gathered Tᵀ K T), both factor layouts (upper and lower triangles).
+        let mut pillar = ladder(9);
+        pillar.support = Support::SymmetricPillar { root: 1, pillar: 0 };
+        let mut elastic = ladder(9);
+        elastic.joints.push(crate::Joint {
+            nodes: [2, 7],
+            kind: JointKind::Elastic {
+                translational: Vec3::new(1.0e6, 2.0e6, 3.0e6),
+                rotational: Vec3::new(4.0e4, 0.0, 6.0e4),
+            },
+        });
+        let mut rigid = elastic.clone();
+        rigid.joints.push(crate::Joint::rigid(4, 5));
+        rigid.elements.retain(|el| el.nodes != [4, 5]);
+        for model in [cantilever(12), ladder(9), pillar, elastic, rigid] {
+            model.validate().unwrap();
+            let dense = assemble_stiffness_dense(&model);
+            for layout in [
+                SupernodalThreshold::FORCE_SIMPLICIAL,
+                SupernodalThreshold::FORCE_SUPERNODAL,
+            ] {
+                let solver = LinearBeamSolver::with_layout(&model, layout).unwrap();
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                let k = solver.stiffness_matrix().to_dense();
+                assert!((0..k.ncols()).all(|j| {
+                    (0..k.nrows()).all(|i| k[(i, j)].to_bits() == dense[(i, j)].to_bits())
+                }));
+                let (_, source) = reduced_pattern(
+                    solver.k_pattern.as_ref(),
+                    &solver.free,
+                    factor_side(&solver.symbolic),
+                    &solver.map,
+                );
+                let gathered = source.gathered(&solver.k_values);
+                assert_eq!(bits(&solver.k_ff_values), bits(&gathered), "{layout:?}");
+                // refactor reuses the scatter: the same bits as a fresh solver.
+                let mut refactored = solver.clone();
+                let mut stiffer = model.clone();
+                stiffer.elements[1].section.wall_thickness *= 1.5;
+                stiffer.nodes[3] += Vec3::new(0.01, 0.02, -0.01);
+                refactored.refactor(&stiffer).unwrap();
+                let fresh = LinearBeamSolver::with_layout(&stiffer, layout).unwrap();
+                assert_eq!(bits(&refactored.k_values), bits(&fresh.k_values));
+                assert_eq!(bits(&refactored.k_ff_values), bits(&fresh.k_ff_values));
+                assert_eq!(bits(&refactored.l_values), bits(&fresh.l_values));
+            }
         }
     }
 
