@@ -135,7 +135,7 @@ pub struct StaticAeroelasticSolution<M = SurfaceMesh, S = VlmSolution> {
 enum Structures {
     Separate(Vec<StructureSolver>),
     Joined {
-        solver: Box<StructureSolver>,
+        solver: StructureSolver,
         surface_nodes: Vec<usize>,
     },
 }
@@ -144,7 +144,7 @@ impl Structures {
     fn solvers(&self) -> &[StructureSolver] {
         match self {
             Self::Separate(s) => s,
-            Self::Joined { solver, .. } => std::slice::from_ref(solver.as_ref()),
+            Self::Joined { solver, .. } => std::slice::from_ref(solver),
         }
     }
 }
@@ -153,8 +153,8 @@ impl Structures {
 /// one's inertia relief.
 #[derive(Debug, Clone)]
 enum StructureSolver {
-    Supported(LinearBeamSolver),
-    Relieved(InertiaRelief),
+    Supported(Box<LinearBeamSolver>),
+    Relieved(Box<InertiaRelief>),
 }
 
 impl StructureSolver {
@@ -237,23 +237,26 @@ impl<A: Aerodynamics, T: MeshTransfer<A::Mesh>, E: BeamElementKind> StaticAeroel
                 model
                     .flexible
                     .iter()
-                    .map(|f| LinearBeamSolver::new(&f.beam).map(StructureSolver::Supported))
+                    .map(|f| {
+                        LinearBeamSolver::new(&f.beam)
+                            .map(|s| StructureSolver::Supported(Box::new(s)))
+                    })
                     .collect::<Result<Vec<_>, _>>()?,
             ),
             Some(joined) => {
                 check_joined(joined, &model.flexible)?;
                 let solver = if joined.model.support == Support::Free {
-                    StructureSolver::Relieved(InertiaRelief::new(
+                    StructureSolver::Relieved(Box::new(InertiaRelief::new(
                         &joined.model,
                         &joined.masses,
                         None,
                         joined.inertia_relief,
-                    )?)
+                    )?))
                 } else {
-                    StructureSolver::Supported(LinearBeamSolver::new(&joined.model)?)
+                    StructureSolver::Supported(Box::new(LinearBeamSolver::new(&joined.model)?))
                 };
                 Structures::Joined {
-                    solver: Box::new(solver),
+                    solver,
                     surface_nodes: joined.surface_nodes.clone(),
                 }
             }
