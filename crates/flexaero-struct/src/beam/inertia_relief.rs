@@ -432,6 +432,8 @@ mod tests {
                 max_iterations: 10,
             },
         );
-        assert!(iterative.iterations <= 3, "{}", iterative.iterations);
+        // The first update gives the exact accelerations (the rigid-body mass is block diagonal
+        // about the centre of mass); the second iteration finds no reaction left.
+        assert_eq!(iterative.iterations, 2, "{:?}", iterative.reaction_history);
     }
 }
