@@ -102,7 +102,7 @@
 
 use super::assembly::stiffness_pattern;
 use super::mass::assemble_mass_into;
-use super::modes::{INITIAL_SHIFT_RATIO, centroid, free_rigid_body_modes};
+use super::modes::{INITIAL_SHIFT_RATIO, free_rigid_body_modes, support_gram};
 use super::solve::{
     FACTOR_LAYOUT, elimination_order, factor_diagonal, factor_numeric, factor_side, reduced_pattern,
 };
@@ -118,7 +118,7 @@ use faer::sparse::linalg::cholesky::{
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat, SymbolicSparseColMatRef};
 use faer::{Accum, Conj, Mat, MatMut, MatRef, Par, Side};
-use nalgebra::{DMatrix, Matrix6};
+use nalgebra::DMatrix;
 
 /// The default block size (the largest multiplicity found for sure).
 const DEFAULT_BLOCK_SIZE: usize = 4;
@@ -701,15 +701,7 @@ impl RigidModes {
         }
         // The null space of Φ_s: the eigenvectors of the Gram matrix Φ_sᵀ Φ_s for its n_rb
         // smallest eigenvalues (those free_rigid_body_modes counts as zero).
-        let phi = super::rigid_body_modes(nodes, centroid(nodes));
-        let mut gram = Matrix6::<f64>::zeros();
-        for d in (0..6 * nodes.len()).filter(|&d| is_fixed(d)) {
-            for a in 0..6 {
-                for b in 0..6 {
-                    gram[(a, b)] += phi[(d, a)] * phi[(d, b)];
-                }
-            }
-        }
+        let (phi, gram) = support_gram(nodes, is_fixed);
         let eig = gram.symmetric_eigen();
         let mut order: Vec<usize> = (0..6).collect();
         order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));

@@ -226,15 +226,7 @@ impl NaturalModes {
 /// The number of rigid-body motions the fixed degrees of freedom leave free: 6 − rank Φ_s
 /// (module docs), from the eigenvalues of the 6 × 6 Gram matrix Φ_sᵀ Φ_s.
 pub(crate) fn free_rigid_body_modes(nodes: &[Vec3], is_fixed: &impl Fn(usize) -> bool) -> usize {
-    let phi = super::rigid_body_modes(nodes, centroid(nodes));
-    let mut gram = Matrix6::<f64>::zeros();
-    for d in (0..6 * nodes.len()).filter(|&d| is_fixed(d)) {
-        for a in 0..6 {
-            for b in 0..6 {
-                gram[(a, b)] += phi[(d, a)] * phi[(d, b)];
-            }
-        }
-    }
+    let (_, gram) = support_gram(nodes, is_fixed);
     let eig = gram.symmetric_eigenvalues();
     let largest = eig.max();
     let rank = if largest > 0.0 {
@@ -246,6 +238,24 @@ pub(crate) fn free_rigid_body_modes(nodes: &[Vec3], is_fixed: &impl Fn(usize) ->
         0
     };
     6 - rank
+}
+
+/// The rigid-body modes Φ about the centroid of `nodes` and the Gram matrix Φ_sᵀ Φ_s of their
+/// rows at the fixed DOFs: its null space is the rigid motions the supports leave free.
+pub(crate) fn support_gram(
+    nodes: &[Vec3],
+    is_fixed: &impl Fn(usize) -> bool,
+) -> (faer::Mat<f64>, Matrix6<f64>) {
+    let phi = super::rigid_body_modes(nodes, centroid(nodes));
+    let mut gram = Matrix6::<f64>::zeros();
+    for d in (0..6 * nodes.len()).filter(|&d| is_fixed(d)) {
+        for a in 0..6 {
+            for b in 0..6 {
+                gram[(a, b)] += phi[(d, a)] * phi[(d, b)];
+            }
+        }
+    }
+    (phi, gram)
 }
 
 /// The mean node position (the rotation centre that keeps Φ's lever arms small).
